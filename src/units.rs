@@ -21,3 +21,12 @@ pub const PA_PER_PSF: f64 = N_PER_LBF / M2_PER_FT2;
 pub const KG_M3_PER_SLUG_FT3: f64 = KG_PER_SLUG / (M_PER_FT * M_PER_FT * M_PER_FT);
 /// Spring rate: N/m per lbf/ft.
 pub const N_PER_M_PER_LBF_PER_FT: f64 = N_PER_LBF / M_PER_FT;
+
+/// Metres per inch.
+pub const M_PER_IN: f64 = 0.0254;
+
+/// Watts per mechanical horsepower (550 ft lbf/s).
+pub const W_PER_HP: f64 = 550.0 * M_PER_FT * N_PER_LBF;
+
+/// Kilograms per pound (mass).
+pub const KG_PER_LB: f64 = 0.453_592_37;

@@ -107,7 +107,7 @@ fn thrust_lag_time_constant() {
     };
     let mut sim = Sim::new(&ac, cfg, tp.state, tp.controls);
     let t0 = sim.state().thrust_n;
-    let steps = (ac.propulsion.lag_s / cfg.dt_s).round() as usize;
+    let steps = (ac.propulsion.lag_s() / cfg.dt_s).round() as usize;
     for _ in 0..steps {
         let c = m.command(sim.t_s(), &tp.controls);
         sim.step(&c).unwrap();

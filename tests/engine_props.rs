@@ -25,6 +25,7 @@ fn start(euler: [f64; 3], omega: [f64; 3], v: [f64; 3]) -> State {
         omega_body_rps: Vector3::from(omega),
         thrust_n: 0.0,
         stalled: false,
+        power: Default::default(),
     }
 }
 

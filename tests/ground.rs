@@ -277,7 +277,7 @@ fn takeoff_roll_matches_a_point_mass_integration() {
     let rho = x2c::atmos::us76(ac.initial.field_elevation_m, x2c::atmos::AltitudeKind::Geometric, 0.0).density_kg_m3;
     let s_ref = ac.reference.area_m2;
     let t_max = ac.propulsion.thrust_command_n(1.0, 0.0);
-    let tau = ac.propulsion.lag_s;
+    let tau = ac.propulsion.lag_s();
     let mu = ac.ground.contacts[contact(&ac, "left_main")].rolling_friction;
     let mut x_in = [0.0; 9];
     x_in[x2c::sim::aero::Variable::Alpha as usize] = theta0;

@@ -31,6 +31,7 @@ fn ref_nesc_case2_tumbling_brick_body_rates() {
         omega_body_rps: Vector3::new(d(10.0), d(20.0), d(30.0)),
         thrust_n: 0.0,
         stalled: false,
+        power: Default::default(),
     };
     let cfg = SimConfig { dt_s: 0.005, ..SimConfig::default() };
     let mut sim = Sim::new(&ac, cfg, state, Controls::default());
@@ -90,6 +91,7 @@ fn ref_nesc_case1_dropped_sphere_altitude() {
         omega_body_rps: Vector3::zeros(),
         thrust_n: 0.0,
         stalled: false,
+        power: Default::default(),
     };
     let env =
         Environment { gravity: Gravity::InverseSquare { g0_mps2: gs, radius_m: radius }, ..Environment::default() };

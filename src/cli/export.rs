@@ -3,7 +3,7 @@
 use anyhow::{Result, bail};
 use std::path::PathBuf;
 use x2c::package::write::write_file_atomic;
-use x2c::peers::jsbsim::{ExportOptions, aircraft_xml, set_xml};
+use x2c::peers::jsbsim::{ExportOptions, aircraft_xml, engine_files, export_caveats, set_xml};
 
 /// Export the aircraft to another simulator's format.
 #[derive(Debug, clap::Args)]
@@ -18,8 +18,10 @@ enum Format {
 }
 
 /// Write a JSBSim aircraft: DIR/aircraft/NAME/NAME.xml (aerodynamics as JSBSim functions and
-/// tables, mass balance, metrics, the controls, a thrust force with x2c's lag) and a FlightGear
-/// NAME-set.xml beside it.
+/// tables, mass balance, metrics, the controls, a thrust force with x2c's lag, or a propeller
+/// with its engine in DIR/engine/NAME-prop.xml and NAME-engine.xml) and a FlightGear
+/// NAME-set.xml beside it. It says what JSBSim cannot carry (a slipstream, a battery, a piston
+/// engine's power map).
 ///
 /// Load it in JSBSim with FGFDMExec(root_dir=DIR) and load_model("NAME"); in FlightGear, add
 /// DIR/aircraft to --fg-aircraft and start with --aircraft=NAME. --flat-earth adds a huge
@@ -57,7 +59,9 @@ pub fn run(a: ExportArgs) -> Result<u8> {
     let dir = a.out.join("aircraft").join(&ac.name);
     let fdm = dir.join(format!("{}.xml", ac.name));
     let set = dir.join(format!("{}-set.xml", ac.name));
-    for p in [&fdm, &set] {
+    let engines: Vec<(PathBuf, String)> =
+        engine_files(&ac).into_iter().map(|(f, text)| (a.out.join("engine").join(f), text)).collect();
+    for p in [&fdm, &set].into_iter().chain(engines.iter().map(|e| &e.0)) {
         super::guard_overwrite(p, a.force)?;
     }
     std::fs::create_dir_all(&dir)?;
@@ -65,5 +69,15 @@ pub fn run(a: ExportArgs) -> Result<u8> {
     write_file_atomic(&fdm, &aircraft_xml(&ac, &opt))?;
     write_file_atomic(&set, &set_xml(&ac, &a.fg_model))?;
     println!("Wrote {} and {}", fdm.display(), set.display());
+    if !engines.is_empty() {
+        std::fs::create_dir_all(a.out.join("engine"))?;
+    }
+    for (path, text) in &engines {
+        write_file_atomic(path, text)?;
+        println!("Wrote {}", path.display());
+    }
+    for c in export_caveats(&ac) {
+        println!("note: {c}");
+    }
     Ok(0)
 }

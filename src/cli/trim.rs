@@ -2,7 +2,9 @@
 
 use anyhow::Result;
 use x2c::session::trim_target;
+use x2c::sim::aircraft::Aircraft;
 use x2c::sim::engine::SimConfig;
+use x2c::sim::powerplant::Engine;
 use x2c::sim::trim::{TrimPoint, TrimTarget, trim};
 use x2c::units;
 
@@ -33,11 +35,43 @@ pub struct TrimArgs {
     env: super::EnvArgs,
 }
 
-fn print(tp: &TrimPoint, t: &TrimTarget, json: bool) {
+/// The propeller at a trim, in words: rpm, thrust, shaft power and torque, and for an electric
+/// motor its current and the battery's voltage (none without a propeller).
+pub fn propeller_line(ac: &Aircraft, tp: &TrimPoint) -> Option<String> {
+    let pp = ac.propulsion.powerplant()?;
+    let p = &tp.power;
+    let mut line = format!(
+        "  propeller {:.0} rpm, J {:.3}: thrust {:.2} N ({:.2} lbf), shaft power {:.1} W ({:.3} hp), torque {:.4} N m",
+        p.rpm,
+        p.advance_ratio,
+        p.thrust_n,
+        p.thrust_n / units::N_PER_LBF,
+        p.shaft_power_w,
+        p.shaft_power_w / units::W_PER_HP,
+        p.prop_torque_nm
+    );
+    match &pp.engine {
+        Engine::Electric(_) => line.push_str(&format!(
+            "\n  battery   {:.2} A at {:.2} V ({:.1} W drawn), motor {:.2} A, charge {:.1} %",
+            p.current_a,
+            p.battery_v,
+            p.current_a * p.battery_v,
+            p.motor_current_a,
+            100.0 * p.battery_soc
+        )),
+        Engine::Piston(e) if e.bsfc_kg_per_j.is_some() => {
+            line.push_str(&format!("\n  fuel      {:.3} kg/h", p.fuel_flow_kg_s * 3600.0))
+        }
+        Engine::Piston(_) => {}
+    }
+    Some(line)
+}
+
+fn print(ac: &Aircraft, tp: &TrimPoint, t: &TrimTarget, json: bool) {
     let d = f64::to_degrees;
     if json {
         println!(
-            "{{\"tas_kts\":{},\"alt_ft\":{},\"gamma_deg\":{},\"turn_rate_dps\":{},\"alpha_deg\":{},\"beta_deg\":{},\"phi_deg\":{},\"theta_deg\":{},\"elevator_deg\":{},\"aileron_deg\":{},\"rudder_deg\":{},\"throttle\":{},\"thrust_n\":{},\"max_residual\":{},\"iterations\":{}}}",
+            "{{\"tas_kts\":{},\"alt_ft\":{},\"gamma_deg\":{},\"turn_rate_dps\":{},\"alpha_deg\":{},\"beta_deg\":{},\"phi_deg\":{},\"theta_deg\":{},\"elevator_deg\":{},\"aileron_deg\":{},\"rudder_deg\":{},\"throttle\":{},\"thrust_n\":{},\"rpm\":{},\"shaft_power_w\":{},\"prop_torque_nm\":{},\"current_a\":{},\"battery_v\":{},\"max_residual\":{},\"iterations\":{}}}",
             t.tas_mps / units::MPS_PER_KT,
             t.altitude_m / units::M_PER_FT,
             d(t.gamma_rad),
@@ -50,7 +84,12 @@ fn print(tp: &TrimPoint, t: &TrimTarget, json: bool) {
             d(tp.controls.aileron_rad),
             d(tp.controls.rudder_rad),
             tp.controls.throttle,
-            tp.state.thrust_n,
+            tp.thrust_n,
+            tp.power.rpm,
+            tp.power.shaft_power_w,
+            tp.power.prop_torque_nm,
+            tp.power.current_a,
+            tp.power.battery_v,
             tp.max_residual(),
             tp.iterations
         );
@@ -67,8 +106,11 @@ fn print(tp: &TrimPoint, t: &TrimTarget, json: bool) {
         "  rudder    {:>10.4} deg      throttle  {:>10.4} %  ({:.3} N thrust)",
         d(tp.controls.rudder_rad),
         100.0 * tp.controls.throttle,
-        tp.state.thrust_n
+        tp.thrust_n
     );
+    if let Some(line) = propeller_line(ac, tp) {
+        println!("{line}");
+    }
     let a = tp.accel_residual_mps2;
     let w = tp.omega_dot_residual_rps2;
     println!(
@@ -94,7 +136,7 @@ pub fn run(a: TrimArgs) -> Result<u8> {
     }
     match trim(&ac, &cfg, &t) {
         Ok(tp) => {
-            print(&tp, &t, a.json);
+            print(&ac, &tp, &t, a.json);
             if let (false, Some(m)) = (a.json, x2c::sim::trim::stall_margin(&ac, &cfg, &tp)) {
                 println!(
                     "  stall margin: CL {:.3} of CL_max {:.3} ({:.0} %), alpha {:.2} deg below CL_max's, V = {:.3} V_stall",
@@ -110,7 +152,7 @@ pub fn run(a: TrimArgs) -> Result<u8> {
         Err(e) => {
             eprintln!("x2c: {e}");
             eprintln!("closest point found:");
-            print(&e.closest, &t, false);
+            print(&ac, &e.closest, &t, false);
             Ok(1)
         }
     }

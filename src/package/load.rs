@@ -8,9 +8,7 @@ use super::stall::TrimLift;
 use super::{AIRCRAFT_TOML, Diagnostic, Package};
 use crate::given::{KeyError, one_of, required, single};
 use crate::sim::aero::{AeroError, AeroModel, Coefficient, Extrapolation, Slope, TableGroup, Variable};
-use crate::sim::aircraft::{
-    Aircraft, ControlLimits, InitialConditions, MassProperties, Propulsion, Reference, ThrustModel,
-};
+use crate::sim::aircraft::{Aircraft, ControlLimits, InitialConditions, MassProperties, Reference};
 use crate::sim::gear::{BrakeGroup, Contact, ContactKind, FrictionModel, Ground, MAX_CONTACTS, Steer};
 use crate::units;
 use nalgebra::Vector3;
@@ -52,7 +50,7 @@ impl<'p> Findings<'p> {
     }
 
     /// The value, or `None` after recording its error.
-    fn ok<T>(&mut self, r: Result<T, KeyError>) -> Option<T> {
+    pub(super) fn ok<T>(&mut self, r: Result<T, KeyError>) -> Option<T> {
         match r {
             Ok(v) => Some(v),
             Err(e) => {
@@ -189,30 +187,6 @@ pub fn gyration_inertia(mass_kg: f64, span_m: f64, length_m: f64, rx: f64, ry: f
         mass_kg * (rz * e / 2.0).powi(2),
         0.0,
     )
-}
-
-fn propulsion(
-    f: &mut Findings<'_>,
-    p: &toml::Spanned<schema::PropulsionSection>,
-    table: Option<&(Vec<f64>, Vec<f64>)>,
-) -> Option<Propulsion> {
-    let at = Some(p.span());
-    let p = p.get_ref();
-    let thrust = required(
-        "propulsion",
-        &[("max_thrust_n", &p.max_thrust_n, 1.0), ("max_thrust_lbf", &p.max_thrust_lbf, units::N_PER_LBF)],
-        at,
-    )
-    .and_then(|g| g.non_negative());
-    let lag = single("propulsion", "lag_s", &p.lag_s).and_then(|g| g.map_or(Ok(0.0), |g| g.non_negative()));
-    let (max_thrust_n, lag_s) = (f.ok(thrust)?, f.ok(lag)?);
-    Some(Propulsion {
-        model: match table {
-            Some((xs, ys)) => ThrustModel::Table { max_thrust_n, tas_mps: xs.clone(), fraction: ys.clone() },
-            None => ThrustModel::Constant { max_thrust_n },
-        },
-        lag_s,
-    })
 }
 
 fn controls(f: &mut Findings<'_>, c: &toml::Spanned<schema::ControlsSection>) -> Option<ControlLimits> {
@@ -586,7 +560,9 @@ impl Package {
             }
         };
         let propulsion = match &file.propulsion {
-            Some(p) => propulsion(&mut f, p, self.thrust_table.as_ref()),
+            Some(p) => {
+                super::propulsion::propulsion(&mut f, p, self.thrust_table.as_ref(), self.propeller_table.as_ref())
+            }
             None => {
                 f.missing("missing-propulsion", "no [propulsion] section (max_thrust_lbf, lag_s)");
                 None

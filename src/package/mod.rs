@@ -8,6 +8,7 @@
 
 pub mod draft;
 mod load;
+mod propulsion;
 pub mod schema;
 mod stall;
 pub mod tables;
@@ -16,6 +17,7 @@ pub mod write;
 
 use crate::io::read::csv::{Csv, CsvError};
 use crate::io::read::maneuver::{self, ManeuverFile};
+use crate::sim::propeller::PropellerTable;
 use crate::units;
 pub use load::gyration_inertia;
 use schema::{AircraftFile, FORMAT_VERSION};
@@ -121,6 +123,8 @@ pub struct Package {
     pub thrust_table: Option<(Vec<f64>, Vec<f64>)>,
     /// The separated-flow table of `[aero.stall] table`, when given.
     pub stall_table: Option<CsvTable>,
+    /// The propeller's C_T and C_P against J, when `[propulsion.propeller] table` names one.
+    pub propeller_table: Option<PropellerTable>,
 }
 
 impl Package {
@@ -178,7 +182,15 @@ impl Package {
             }
             None => None,
         };
-        Ok(Package { dir: dir.to_path_buf(), text, file, tables, thrust_table, stall_table })
+        let propeller_table = match file.propulsion.as_ref().and_then(|p| p.get_ref().propeller.as_ref()) {
+            Some(prop) => {
+                let p = dir.join(prop.get_ref().table.get_ref());
+                let text = read(&p).map_err(|source| PackageError::Io { path: p.clone(), source })?;
+                Some(parse_propeller_table(&p, &text)?)
+            }
+            None => None,
+        };
+        Ok(Package { dir: dir.to_path_buf(), text, file, tables, thrust_table, stall_table, propeller_table })
     }
 
     /// Reads a file of the package (a manoeuvre, say), embedded or on disk.
@@ -234,6 +246,34 @@ impl Package {
             }),
         }
     }
+}
+
+/// A propeller's `J,CT,CP` CSV (what `x2c propeller --out` writes): J from 0 up, strictly
+/// increasing, every value finite.
+pub fn parse_propeller_table(path: &Path, text: &str) -> Result<PropellerTable, PackageError> {
+    let at = |line: Option<u64>, message: String| PackageError::Table { path: path.to_path_buf(), line, message };
+    let bad = |e: CsvError| at(e.line, e.to_string());
+    let csv = Csv::parse(text).map_err(bad)?;
+    let names: Vec<String> = csv.headers().iter().map(|h| h.trim().to_ascii_uppercase()).collect();
+    if names != ["J", "CT", "CP"] {
+        return Err(at(
+            Some(1),
+            format!(
+                "the columns are `{}`; a propeller table has J,CT,CP (advance ratio, thrust and power coefficients)",
+                csv.headers().join(",")
+            ),
+        ));
+    }
+    if csv.len() < 2 {
+        return Err(at(None, "a propeller table needs at least 2 rows".into()));
+    }
+    let j = csv.increasing(0).map_err(|e| at(e.line, format!("{e}: sort the rows by J, each J once")))?;
+    if let Some(r) = j.iter().position(|x| *x < 0.0) {
+        return Err(at(Some(csv.line(r)), format!("J = {} is negative: the table starts at J = 0 (static)", j[r])));
+    }
+    let (ct, cp) = (csv.column(1).map_err(bad)?, csv.column(2).map_err(bad)?);
+    let rows: Vec<(f64, f64, f64)> = (0..j.len()).map(|r| (j[r], ct[r], cp[r])).collect();
+    PropellerTable::new(&rows).map_err(|e| at(None, e.to_string()))
 }
 
 fn parse_thrust_table(path: &Path, text: &str) -> Result<(Vec<f64>, Vec<f64>), PackageError> {

@@ -286,18 +286,159 @@ pub struct GyrationSection {
 #[derive(Debug, Clone, PartialEq, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct PropulsionSection {
-    /// Maximum thrust \[lbf\].
+    /// `thrust` (the thesis's thrust and lag, the default), `electric` or `piston`.
+    #[serde(default)]
+    pub model: Option<Spanned<String>>,
+    /// Maximum thrust \[lbf\] (`thrust`).
     #[serde(default)]
     pub max_thrust_lbf: Num,
-    /// Maximum thrust \[N\].
+    /// Maximum thrust \[N\] (`thrust`).
     #[serde(default)]
     pub max_thrust_n: Num,
-    /// First-order lag time constant \[s\].
+    /// First-order lag time constant \[s\] (`thrust`).
     #[serde(default)]
     pub lag_s: Num,
     /// Optional CSV of thrust fraction against airspeed (`tas_kts` or `tas_mps`, `fraction`).
     #[serde(default)]
     pub thrust_table: Option<String>,
+    /// The propeller (`electric`, `piston`).
+    #[serde(default)]
+    pub propeller: Option<Spanned<PropellerSection>>,
+    /// The slipstream over the tail.
+    #[serde(default)]
+    pub slipstream: Option<Spanned<SlipstreamSection>>,
+    /// The brushless motor and ESC (`electric`).
+    #[serde(default)]
+    pub motor: Option<Spanned<MotorSection>>,
+    /// The battery (`electric`; without one, `motor.supply_v` is an ideal supply).
+    #[serde(default)]
+    pub battery: Option<Spanned<BatterySection>>,
+    /// The piston engine (`piston`).
+    #[serde(default)]
+    pub piston: Option<Spanned<PistonSection>>,
+}
+
+/// A fixed-pitch propeller and where it sits.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PropellerSection {
+    /// CSV of `J,CT,CP`, relative to the package.
+    pub table: Spanned<String>,
+    /// Diameter \[m\].
+    #[serde(default)]
+    pub diameter_m: Num,
+    /// Diameter \[in\].
+    #[serde(default)]
+    pub diameter_in: Num,
+    /// Number of blades.
+    pub blades: Spanned<i64>,
+    /// Polar inertia of the propeller \[kg m^2\].
+    #[serde(default)]
+    pub inertia_kg_m2: Num,
+    /// Polar inertia of the propeller \[slug ft^2\].
+    #[serde(default)]
+    pub inertia_slug_ft2: Num,
+    /// Extra polar inertia on the shaft (motor rotor, crankshaft) \[kg m^2\].
+    #[serde(default)]
+    pub rotor_inertia_kg_m2: Num,
+    /// The disc's centre from the c.g., body axes \[m\].
+    #[serde(default)]
+    pub position_m: Option<Spanned<[f64; 3]>>,
+    /// The disc's centre from the c.g., body axes \[ft\].
+    #[serde(default)]
+    pub position_ft: Option<Spanned<[f64; 3]>>,
+    /// The thrust direction in body axes (normalized; default `[1, 0, 0]`).
+    #[serde(default)]
+    pub axis: Option<Spanned<[f64; 3]>>,
+    /// `clockwise` or `counterclockwise`, seen from behind looking along the thrust.
+    pub rotation: Spanned<String>,
+    /// P-factor: the thrust centre's shift per radian of inflow angle \[m/rad\].
+    #[serde(default)]
+    pub p_factor_m_per_rad: Num,
+    /// P-factor \[in/rad\] (JSBSim's `<p_factor>`).
+    #[serde(default)]
+    pub p_factor_in_per_rad: Num,
+}
+
+/// The slipstream over the tail.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SlipstreamSection {
+    /// Distance from the disc back to the tail \[m\].
+    #[serde(default)]
+    pub tail_distance_m: Num,
+    /// Distance from the disc back to the tail \[ft\].
+    #[serde(default)]
+    pub tail_distance_ft: Num,
+    /// Fraction of the elevator's power inside the slipstream.
+    pub elevator_fraction: Spanned<f64>,
+    /// Fraction of the rudder's power inside the slipstream.
+    pub rudder_fraction: Spanned<f64>,
+}
+
+/// A brushless DC motor and its ESC.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorSection {
+    /// Velocity constant \[rpm/V\].
+    pub kv_rpm_per_v: Spanned<f64>,
+    /// Coil resistance \[ohm\].
+    pub resistance_ohm: Spanned<f64>,
+    /// No-load current \[A\].
+    pub no_load_current_a: Spanned<f64>,
+    /// The ESC shorts the motor at zero throttle (default: it freewheels).
+    #[serde(default)]
+    pub brake: Option<bool>,
+    /// An ideal supply \[V\] in place of a battery.
+    #[serde(default)]
+    pub supply_v: Num,
+}
+
+/// A battery pack.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BatterySection {
+    /// Cells in series.
+    pub cells: Spanned<i64>,
+    /// Capacity \[mAh\].
+    #[serde(default)]
+    pub capacity_mah: Num,
+    /// Capacity \[Ah\].
+    #[serde(default)]
+    pub capacity_ah: Num,
+    /// Pack internal resistance \[ohm\].
+    pub resistance_ohm: Spanned<f64>,
+    /// State of charge at the start, 0..1 (default 1).
+    #[serde(default)]
+    pub initial_soc: Num,
+    /// A cell's states of charge (0..1) for `cell_v`; default: a LiPo curve.
+    #[serde(default)]
+    pub cell_soc: Option<Spanned<Vec<f64>>>,
+    /// A cell's resting voltage \[V\] at each of `cell_soc`.
+    #[serde(default)]
+    pub cell_v: Option<Spanned<Vec<f64>>>,
+}
+
+/// A piston engine: shaft power at sea level against rpm and throttle.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PistonSection {
+    /// Shaft speeds \[rev/min\], increasing, the first above 0.
+    pub rpm: Spanned<Vec<f64>>,
+    /// Throttle settings 0..1, increasing.
+    pub throttle: Spanned<Vec<f64>>,
+    /// Power \[W\], one row per rpm, one value per throttle setting.
+    #[serde(default)]
+    pub power_w: Option<Spanned<Vec<Vec<f64>>>>,
+    /// Power \[hp\], as `power_w`.
+    #[serde(default)]
+    pub power_hp: Option<Spanned<Vec<Vec<f64>>>>,
+    /// Brake-specific fuel consumption \[g/kWh\].
+    #[serde(default)]
+    pub bsfc_g_per_kwh: Num,
+    /// Brake-specific fuel consumption \[lb/(hp h)\].
+    #[serde(default)]
+    pub bsfc_lb_per_hp_h: Num,
 }
 
 /// Control limits \[deg\] and optional rate limits \[deg/s\].

@@ -117,7 +117,7 @@ pub fn start_state(ac: &Aircraft, log: &FlightLog, cfg: &SimConfig) -> Result<St
         }
     };
     let throttle = first(log, Signal::Throttle).unwrap_or(ac.initial.throttle);
-    Ok(State {
+    let mut s = State {
         pos_ned_m: Vector3::new(0.0, 0.0, -h),
         vel_body_mps: vel,
         quat: q,
@@ -126,9 +126,12 @@ pub fn start_state(ac: &Aircraft, log: &FlightLog, cfg: &SimConfig) -> Result<St
             first(log, Signal::Q).unwrap_or(0.0),
             first(log, Signal::R).unwrap_or(0.0),
         ),
-        thrust_n: ac.propulsion.thrust_command_n(throttle, vel.norm()),
+        thrust_n: 0.0,
         stalled: false,
-    })
+        power: Default::default(),
+    };
+    crate::sim::models::settle_engine(ac, &cfg.env, &mut s, throttle);
+    Ok(s)
 }
 
 fn wrap_deg(x: f64) -> f64 {

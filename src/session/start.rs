@@ -126,7 +126,7 @@ pub fn start_point(
             let g = ground_trim(ac, cfg, 0.0, 0.0, runway_psi_rad(ac))?;
             let controls = Controls { throttle: throttle.unwrap_or(0.0).clamp(0.0, 1.0), ..Controls::default() };
             let mut state = g.state;
-            state.thrust_n = ac.propulsion.thrust_command_n(controls.throttle, 0.0);
+            crate::sim::models::settle_engine(ac, &cfg.env, &mut state, controls.throttle);
             Ok(StartPoint { state, controls, trim: None })
         }
         StartKind::Approach => {

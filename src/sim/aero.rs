@@ -269,6 +269,19 @@ impl AeroModel {
     /// [`State::stalled`]: super::state::State::stalled
     #[inline]
     pub fn eval_in(&self, x: &AeroInputs, stalled: bool) -> AeroCoefficients {
+        self.eval_with(x, stalled, None)
+    }
+
+    /// [`Self::eval_in`] with each variable's terms scaled by `weights` (indexed by
+    /// `Variable as usize`): the slipstream's dynamic pressure over the tail surfaces, relative
+    /// to the free stream's, on the elevator and rudder terms.
+    #[inline]
+    pub fn eval_weighted(&self, x: &AeroInputs, stalled: bool, weights: &[f64; Variable::COUNT]) -> AeroCoefficients {
+        self.eval_with(x, stalled, Some(weights))
+    }
+
+    #[inline]
+    fn eval_with(&self, x: &AeroInputs, stalled: bool, weights: Option<&[f64; Variable::COUNT]>) -> AeroCoefficients {
         // the stall model's blends, when either is on: then the same pass also sums the terms
         // it blends, by part (outside its windows nothing more is done, and nothing changes)
         let blend = self.stall.as_ref().and_then(|st| {
@@ -277,20 +290,26 @@ impl AeroModel {
             (a > 0.0 || b > 0.0).then_some((st, a, b))
         });
         match blend {
-            None => self.sum::<false>(x, &mut Parts::default()),
+            None => self.sum::<false>(x, weights, &mut Parts::default()),
             Some((st, sigma_a, sigma_b)) => {
                 let mut parts = Parts::default();
-                let mut out = self.sum::<true>(x, &mut parts);
+                let mut out = self.sum::<true>(x, weights, &mut parts);
                 parts.blend(st, x, sigma_a, sigma_b, &mut out.c);
                 out
             }
         }
     }
 
-    /// The table and slope sum at `x` (CD0 included), and with `PARTS` the same terms summed
-    /// into `parts` by the part of the model they belong to (compiled out without).
+    /// The table and slope sum at `x` (CD0 included), each variable's terms times its weight
+    /// when given, and with `PARTS` the same terms summed into `parts` by the part of the model
+    /// they belong to (compiled out without).
     #[inline]
-    fn sum<const PARTS: bool>(&self, x: &AeroInputs, parts: &mut Parts) -> AeroCoefficients {
+    fn sum<const PARTS: bool>(
+        &self,
+        x: &AeroInputs,
+        weights: Option<&[f64; Variable::COUNT]>,
+        parts: &mut Parts,
+    ) -> AeroCoefficients {
         let mut out = AeroCoefficients::default();
         out.c[Coefficient::CD as usize] = self.cd0;
         if PARTS {
@@ -303,9 +322,13 @@ impl AeroModel {
                 out.out_of_range |= 1 << (g.variable as u16);
             }
             let (a, b) = (&g.rows[i], &g.rows[i + 1]);
+            let w = weights.map_or(1.0, |w| w[g.variable as usize]);
             let mut row = [0.0; 6];
             for k in 0..6 {
                 row[k] = a[k] + t * (b[k] - a[k]);
+                if weights.is_some() {
+                    row[k] *= w;
+                }
                 out.c[k] += row[k];
             }
             if let Some(part) = if PARTS { parts.of(g.variable) } else { None } {
@@ -315,7 +338,10 @@ impl AeroModel {
             }
         }
         for s in &self.slopes {
-            let term = s.offset + s.slope * x[s.variable as usize];
+            let mut term = s.offset + s.slope * x[s.variable as usize];
+            if let Some(w) = weights {
+                term *= w[s.variable as usize];
+            }
             out.c[s.coefficient as usize] += term;
             if let Some(part) = if PARTS { parts.of(s.variable) } else { None } {
                 part[s.coefficient as usize] += term;
@@ -330,7 +356,7 @@ impl AeroModel {
         let mut x = [0.0; Variable::COUNT];
         x[variable as usize] = value;
         let mut parts = Parts::default();
-        self.sum::<true>(&x, &mut parts);
+        self.sum::<true>(&x, None, &mut parts);
         let (mut c, sigma, model) = match (variable, &self.stall) {
             (Variable::Alpha, Some(st)) => (parts.alpha, st.alpha_blend_in(value, stalled), st.separated_at(value)),
             (Variable::Beta, Some(st)) => (parts.beta, st.beta_blend(value), st.side_plate_at(value)),

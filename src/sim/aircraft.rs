@@ -5,6 +5,8 @@
 //! the engine can rely on it.
 
 use super::aero::AeroModel;
+use super::powerplant::Powerplant;
+use super::state::State;
 use nalgebra::{Matrix3, Vector3};
 use std::fmt;
 
@@ -87,8 +89,8 @@ impl MassProperties {
     }
 }
 
-/// How thrust depends on throttle and airspeed. Thrust acts along body x through the CG.
-/// A propeller model is a new variant here and a new arm in [`Propulsion::thrust_command_n`].
+/// How thrust depends on throttle and airspeed in the `thrust` model. Thrust acts along body x
+/// through the CG.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ThrustModel {
     /// Thrust = throttle x maximum thrust (the thesis's model).
@@ -109,21 +111,59 @@ pub enum ThrustModel {
 
 /// The propulsion system.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Propulsion {
-    /// Thrust model.
-    pub model: ThrustModel,
-    /// First-order lag time constant \[s\]; 0 means no lag.
-    pub lag_s: f64,
+pub enum Propulsion {
+    /// The thesis's block: a thrust from the throttle through a first-order lag.
+    Thrust {
+        /// Thrust model.
+        model: ThrustModel,
+        /// First-order lag time constant \[s\]; 0 means no lag.
+        lag_s: f64,
+    },
+    /// A propeller turned by an engine, its shaft speed a state
+    /// ([`super::powerplant`]).
+    Propeller(Box<Powerplant>),
 }
 
 impl Propulsion {
-    /// The steady thrust \[N\] for `throttle` (0..1) at true airspeed `tas_mps`.
+    /// The steady thrust \[N\] of the `thrust` model for `throttle` (0..1) at true airspeed
+    /// `tas_mps` (0 for a propeller: its thrust follows its shaft speed).
     pub fn thrust_command_n(&self, throttle: f64, tas_mps: f64) -> f64 {
         let throttle = throttle.clamp(0.0, 1.0);
-        match &self.model {
-            ThrustModel::Constant { max_thrust_n } => throttle * max_thrust_n,
-            ThrustModel::Table { max_thrust_n, tas_mps: xs, fraction } => {
+        match self {
+            Propulsion::Thrust { model: ThrustModel::Constant { max_thrust_n }, .. } => throttle * max_thrust_n,
+            Propulsion::Thrust { model: ThrustModel::Table { max_thrust_n, tas_mps: xs, fraction }, .. } => {
                 throttle * max_thrust_n * interp_clamped(xs, fraction, tas_mps)
+            }
+            Propulsion::Propeller(_) => 0.0,
+        }
+    }
+
+    /// The thrust lag \[s\] of the `thrust` model (0 for a propeller).
+    pub fn lag_s(&self) -> f64 {
+        match self {
+            Propulsion::Thrust { lag_s, .. } => *lag_s,
+            Propulsion::Propeller(_) => 0.0,
+        }
+    }
+
+    /// The propeller, if the aircraft has one.
+    pub fn powerplant(&self) -> Option<&Powerplant> {
+        match self {
+            Propulsion::Propeller(p) => Some(p),
+            Propulsion::Thrust { .. } => None,
+        }
+    }
+
+    /// Sets the engine's states in `s` to their steady values at `throttle`: the thrust lag's
+    /// output, or the propeller's shaft speed for the air-relative velocity `v_air_body` at
+    /// density `rho_kg_m3` (battery charge and fuel left as they are).
+    pub fn settle(&self, s: &mut State, throttle: f64, v_air_body: &Vector3<f64>, rho_kg_m3: f64) {
+        match self {
+            Propulsion::Thrust { .. } => s.thrust_n = self.thrust_command_n(throttle, v_air_body.norm()),
+            Propulsion::Propeller(p) => {
+                s.thrust_n = 0.0;
+                let v_axial = (v_air_body + s.omega_body_rps.cross(&p.position_m)).dot(&p.axis);
+                s.power.shaft_rad_s = p.steady_speed_rad_s(throttle, rho_kg_m3, v_axial, s.power.charge_c);
             }
         }
     }

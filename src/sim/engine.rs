@@ -19,6 +19,7 @@ use super::gear::{
 };
 use super::integrate::rk4;
 use super::models::{AirData, Environment, Evaluation, GroundInput, evaluate_contacts, evaluate_with};
+use super::powerplant::PowerReadout;
 use super::state::{State, euler_rates, quat_from_euler};
 use crate::fmath;
 use nalgebra::Vector3;
@@ -106,6 +107,8 @@ pub struct Sample {
     pub agl_m: f64,
     /// The contacts with the ground.
     pub contacts: Contacts,
+    /// The propeller's readings (zero without one).
+    pub power: PowerReadout,
 }
 
 /// A running simulation.
@@ -126,6 +129,8 @@ pub struct Sim<'a> {
     last_friction: Wrench,
     /// RK4 sub-steps per step while a contact touches (the gear's stiffness).
     substeps: u32,
+    /// RK4 sub-steps per step always (the propeller shaft's stiffness).
+    shaft_substeps: u32,
     /// The contacts at the present state.
     contacts: Contacts,
     /// Which contacts touched before the last step (bit per contact).
@@ -151,6 +156,7 @@ impl<'a> Sim<'a> {
             friction: FrictionMemory::default(),
             last_friction: Wrench::default(),
             substeps: stiffness_substeps(&aircraft.ground, aircraft.mass.mass_kg(), config.dt_s),
+            shaft_substeps: aircraft.propulsion.powerplant().map_or(1, |p| p.substeps(config.dt_s)),
             contacts: Contacts::default(),
             touching_before: 0,
             sink_at_contact_mps: [0.0; MAX_CONTACTS],
@@ -216,7 +222,7 @@ impl<'a> Sim<'a> {
         let ac = self.aircraft;
         let near = !ac.ground.contacts.is_empty()
             && self.config.env.terrain.height_above_m(&self.state.pos_ned_m) <= ac.ground.reach_m + 0.5;
-        let n = if near { self.substeps } else { 1 };
+        let n = if near { self.substeps.max(self.shaft_substeps) } else { self.shaft_substeps };
         let h = dt / f64::from(n);
         let mut first = None;
         let mut state = self.state;
@@ -281,6 +287,8 @@ impl<'a> Sim<'a> {
             }
         }
         self.state = state;
+        // the shaft does not turn backwards
+        self.state.power.shaft_rad_s = self.state.power.shaft_rad_s.max(0.0);
         // the stall hysteresis, from the alpha the step ended at
         if let Some(stall) = ac.aero.stall.as_ref().filter(|s| s.hysteresis_rad() > 0.0) {
             let alpha = super::models::air_data(ac, &self.config.env, &self.state).alpha_rad;
@@ -288,7 +296,7 @@ impl<'a> Sim<'a> {
         }
         self.air_at_step = air;
         let u = self.actuators;
-        if ac.propulsion.lag_s <= 0.0 {
+        if matches!(ac.propulsion, super::aircraft::Propulsion::Thrust { lag_s, .. } if lag_s <= 0.0) {
             self.state.thrust_n = ac.propulsion.thrust_command_n(u.throttle, self.sample_air().tas_mps);
         }
         self.steps += 1;
@@ -492,6 +500,7 @@ impl<'a> Sim<'a> {
             specific_force_mps2: e.wrench.force_body_n / self.aircraft.mass.mass_kg(),
             agl_m: self.config.env.terrain.height_above_m(&self.state.pos_ned_m),
             contacts,
+            power: e.power,
         }
     }
 
@@ -508,19 +517,23 @@ impl<'a> Sim<'a> {
 
 /// The state of the package's initial conditions (the thesis's uncommanded case, section 4.1):
 /// at altitude h0 over the origin, airspeed TAS0 at angle of attack AoA0 with no sideslip,
-/// attitude Euler0, body rates Rates0, thrust at the initial throttle.
+/// attitude Euler0, body rates Rates0, thrust (or the propeller's shaft speed) steady at the
+/// initial throttle.
 pub fn initial_state(ac: &Aircraft, env: &Environment) -> State {
     let ic = &ac.initial;
     let q = quat_from_euler(ic.euler_rad.x, ic.euler_rad.y, ic.euler_rad.z);
     let (sa, ca) = fmath::sin_cos(ic.alpha_rad);
     let v_air = Vector3::new(ic.tas_mps * ca, 0.0, ic.tas_mps * sa);
     let c = super::state::dcm_ned_to_body(&q);
-    State {
+    let mut s = State {
         pos_ned_m: Vector3::new(0.0, 0.0, -ic.altitude_m),
         vel_body_mps: v_air + c * env.wind_ned_mps,
         quat: q,
         omega_body_rps: ic.rates_rps,
-        thrust_n: ac.propulsion.thrust_command_n(ic.throttle, ic.tas_mps),
+        thrust_n: 0.0,
         stalled: false,
-    }
+        power: Default::default(),
+    };
+    super::models::settle_engine(ac, env, &mut s, ic.throttle);
+    s
 }

@@ -54,5 +54,6 @@ pub fn rigid_body(
         omega_body_rps: omega_dot,
         thrust_n: 0.0,
         stalled: false,
+        power: Default::default(),
     }
 }

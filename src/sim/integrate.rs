@@ -20,5 +20,6 @@ pub fn rk4(t_s: f64, x: &State, dt_s: f64, mut f: impl FnMut(f64, &State) -> Sta
             + (k1.omega_body_rps + 2.0 * (k2.omega_body_rps + k3.omega_body_rps) + k4.omega_body_rps) * (h / 6.0),
         thrust_n: x.thrust_n + (k1.thrust_n + 2.0 * (k2.thrust_n + k3.thrust_n) + k4.thrust_n) * (h / 6.0),
         stalled: x.stalled,
+        power: x.power.rk4(h, [&k1.power, &k2.power, &k3.power, &k4.power]),
     }
 }

@@ -1,12 +1,14 @@
 //! Numerical linearization of the nonlinear model about a state: `x' = A x + B u`.
 //!
-//! States `\[u, v, w, p, q, r, phi, theta, psi, h, thrust\]` (m/s, rad/s, rad, m, N), inputs
+//! States `\[u, v, w, p, q, r, phi, theta, psi, h, engine\]` (m/s, rad/s, rad, m; the engine
+//! state is the thrust lag's output \[N\], or a propeller's shaft speed \[rad/s\]), inputs
 //! `\[elevator, aileron, rudder, throttle\]`. Central differences with a step of
 //! `1e-6 max(1, |x|)` per state; the tests check the result against the nonlinear response.
 
 use super::aircraft::{Aircraft, Controls};
 use super::engine::SimConfig;
 use super::models::evaluate;
+use super::powerplant::PowerState;
 use super::state::{State, euler_rates, quat_from_euler};
 use nalgebra::{Complex, DMatrix, Vector3};
 
@@ -24,35 +26,42 @@ pub struct Linear {
     pub b: DMatrix<f64>,
 }
 
-fn to_vec(s: &State) -> [f64; NX] {
+/// The engine's state: the thrust lag's output, or the shaft speed.
+fn engine_state(ac: &Aircraft, s: &State) -> f64 {
+    if ac.propulsion.powerplant().is_some() { s.power.shaft_rad_s } else { s.thrust_n }
+}
+
+fn to_vec(ac: &Aircraft, s: &State) -> [f64; NX] {
     let e = s.euler_rad();
     let v = s.vel_body_mps;
     let w = s.omega_body_rps;
-    [v.x, v.y, v.z, w.x, w.y, w.z, e.x, e.y, e.z, s.altitude_m(), s.thrust_n]
+    [v.x, v.y, v.z, w.x, w.y, w.z, e.x, e.y, e.z, s.altitude_m(), engine_state(ac, s)]
 }
 
-fn from_vec(x: &[f64; NX], base: &State) -> State {
+fn from_vec(ac: &Aircraft, x: &[f64; NX], base: &State) -> State {
+    let propeller = ac.propulsion.powerplant().is_some();
     State {
         pos_ned_m: Vector3::new(base.pos_ned_m.x, base.pos_ned_m.y, -x[9]),
         vel_body_mps: Vector3::new(x[0], x[1], x[2]),
         quat: quat_from_euler(x[6], x[7], x[8]),
         omega_body_rps: Vector3::new(x[3], x[4], x[5]),
-        thrust_n: x[10],
+        thrust_n: if propeller { 0.0 } else { x[10] },
         stalled: base.stalled,
+        power: if propeller { PowerState { shaft_rad_s: x[10], ..base.power } } else { base.power },
     }
 }
 
 fn deriv(ac: &Aircraft, cfg: &SimConfig, x: &[f64; NX], base: &State, u: &Controls) -> [f64; NX] {
-    let s = from_vec(x, base);
+    let s = from_vec(ac, x, base);
     let d = evaluate(ac, &cfg.env, &s, u, 0.0).derivative;
     let er = euler_rates(&Vector3::new(x[6], x[7], x[8]), &s.omega_body_rps);
     let [ud, vd, wd, pd, qd, rd] = d.velocity_and_rates();
-    [ud, vd, wd, pd, qd, rd, er.x, er.y, er.z, -d.pos_ned_m.z, d.thrust_n]
+    [ud, vd, wd, pd, qd, rd, er.x, er.y, er.z, -d.pos_ned_m.z, engine_state(ac, &d)]
 }
 
 /// Linearizes about `state` with controls `u`.
 pub fn linearize(ac: &Aircraft, cfg: &SimConfig, state: &State, u: &Controls) -> Linear {
-    let x0 = to_vec(state);
+    let x0 = to_vec(ac, state);
     let mut a = DMatrix::zeros(NX, NX);
     for j in 0..NX {
         let h = 1e-6 * x0[j].abs().max(1.0);

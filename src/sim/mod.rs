@@ -11,6 +11,7 @@ pub mod linear;
 pub mod maneuver;
 pub mod models;
 pub mod modes;
+pub mod powerplant;
 pub mod propeller;
 pub mod stall;
 pub mod state;

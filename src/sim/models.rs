@@ -9,14 +9,18 @@
 //! 4. aerodynamic coefficients (table sums), forces rotated from stability to body axes (eq. 1)
 //!    and moments, with alpha-dot solved together with the forces when the model has
 //!    alpha-dot terms;
-//! 5. propulsion: the lagged thrust along body x;
+//! 5. propulsion: the lagged thrust along body x, or the propeller's forces and moments and its
+//!    slipstream's dynamic pressure over the tail (which then scales the elevator and rudder
+//!    terms);
 //! 6. gravity at the current altitude;
-//! 7. the rigid-body equations of motion, and the thrust-lag derivative.
+//! 7. the rigid-body equations of motion, and the thrust-lag or shaft, charge and fuel
+//!    derivatives.
 
 use super::aero::{AeroCoefficients, AeroInputs, Coefficient, Variable};
 use super::aircraft::{Aircraft, Controls};
 use super::eom::{Wrench, body_acceleration, rigid_body};
 use super::gear::{Contacts, GearControls, MAX_CONTACTS, Terrain, normal_wrench};
+use super::powerplant::PowerReadout;
 use super::state::{State, dcm_ned_to_body};
 use crate::atmos::{Air, AltitudeKind, us76};
 use crate::fmath;
@@ -136,6 +140,8 @@ pub struct Evaluation {
     pub thrust_n: f64,
     /// Rate of change of the angle of attack \[rad/s\] (solved with the forces).
     pub alpha_dot_rps: f64,
+    /// The propeller's readings (zero without one).
+    pub power: PowerReadout,
 }
 
 /// Air data from the state (eqs. 56-59).
@@ -172,6 +178,13 @@ fn air_data_with(ac: &Aircraft, env: &Environment, s: &State, c: &nalgebra::Matr
         ),
         v_air_body_mps: v_air,
     }
+}
+
+/// Sets the engine's states in `s` to their steady values at `throttle` in the air at `s`
+/// ([`super::aircraft::Propulsion::settle`]).
+pub fn settle_engine(ac: &Aircraft, env: &Environment, s: &mut State, throttle: f64) {
+    let air = air_data(ac, env, s);
+    ac.propulsion.settle(s, throttle, &air.v_air_body_mps, air.air.density_kg_m3);
 }
 
 /// The aerodynamic model's inputs from the air data and controls, indexed by [`Variable`];
@@ -249,7 +262,6 @@ fn evaluate_inner(
 ) -> Evaluation {
     let c_nb = dcm_ned_to_body(&s.quat);
     let air = air_data_with(ac, env, s, &c_nb);
-    let mut coefficients = ac.aero.eval_in(&aero_inputs(&air, u), s.stalled);
     // sin and cos of alpha from the air-relative velocity (u, w) without trigonometry
     let v_air = air.v_air_body_mps;
     let vxz2 = v_air.x * v_air.x + v_air.z * v_air.z;
@@ -261,8 +273,19 @@ fn evaluate_inner(
     };
     let qs = air.qbar_pa * ac.reference.area_m2;
     let thrust_cmd = ac.propulsion.thrust_command_n(u.throttle, air.tas_mps);
-    let lag = ac.propulsion.lag_s;
-    let thrust = if lag > 0.0 { s.thrust_n } else { thrust_cmd };
+    let lag = ac.propulsion.lag_s();
+    let power = ac.propulsion.powerplant().map(|p| {
+        let floor = 0.5 * air.air.density_kg_m3 * LOW_SPEED_MPS * LOW_SPEED_MPS;
+        p.evaluate(&s.power, u.throttle, air.air.density_kg_m3, &v_air, &s.omega_body_rps, floor)
+    });
+    let (thrust, f_prop, m_prop) = match &power {
+        None => (if lag > 0.0 { s.thrust_n } else { thrust_cmd }, Vector3::zeros(), Vector3::zeros()),
+        Some(p) => (p.thrust_n, p.force_body_n, p.moment_body_nm),
+    };
+    let mut coefficients = match power.as_ref().map(|p| p.tail_q_ratio).filter(|r| *r != [1.0, 1.0]) {
+        None => ac.aero.eval_in(&aero_inputs(&air, u), s.stalled),
+        Some(ratio) => ac.aero.eval_weighted(&aero_inputs(&air, u), s.stalled, &tail_weights(ratio)),
+    };
     let g = env.gravity.at(s.altitude_m());
     let sensitivity = ac.aero.alpha_dot_sensitivity();
     let solve = vxz2 > 1e-24 && sensitivity.iter().any(|d| *d != 0.0);
@@ -286,7 +309,8 @@ fn evaluate_inner(
         None => normal_wrench(&ac.ground, &env.terrain, s, &c_nb, &gear_u(), None),
     };
     // every force but the aerodynamic one (which alpha-dot changes)
-    let f_other = Vector3::new(thrust, 0.0, 0.0) + f_gear + ground.friction.force_body_n;
+    let f_thrust = if power.is_some() { f_prop } else { Vector3::new(thrust, 0.0, 0.0) };
+    let f_other = f_thrust + f_gear + ground.friction.force_body_n;
     let mut f_aero = aero_force(qs, &coefficients.c, sa, ca);
     let mut solved_alpha_dot = None;
     if solve {
@@ -314,14 +338,37 @@ fn evaluate_inner(
         qs * ac.reference.chord_m * c[Coefficient::Cm as usize],
         qs * ac.reference.span_m * c[Coefficient::Cn as usize],
     ) - ac.cg_from_aero_ref_m.cross(&f_aero);
-    let wrench =
-        Wrench { force_body_n: f_aero + f_other, moment_body_nm: m_aero + m_gear + ground.friction.moment_body_nm };
+    let wrench = Wrench {
+        force_body_n: f_aero + f_other,
+        moment_body_nm: m_aero + m_gear + m_prop + ground.friction.moment_body_nm,
+    };
     let mut derivative = rigid_body(s, &c_nb, &wrench, g, &ac.mass, k_lambda_per_s);
     derivative.thrust_n = if lag > 0.0 { (thrust_cmd - s.thrust_n) / lag } else { 0.0 };
+    if let Some(p) = &power {
+        derivative.power = p.derivative;
+    }
     let alpha_dot_rps = match solved_alpha_dot {
         Some(a) => a,
         None if vxz2 > 1e-24 => alpha_rate(&derivative.vel_body_mps),
         None => 0.0,
     };
-    Evaluation { derivative, air, coefficients, wrench, gravity_mps2: g, thrust_n: thrust, alpha_dot_rps }
+    Evaluation {
+        derivative,
+        air,
+        coefficients,
+        wrench,
+        gravity_mps2: g,
+        thrust_n: thrust,
+        alpha_dot_rps,
+        power: power.map(|p| p.readout()).unwrap_or_default(),
+    }
+}
+
+/// The aerodynamic weights of the slipstream's dynamic-pressure ratios over the elevator and
+/// the rudder: their control terms scale with them, every other term stays.
+fn tail_weights(ratio: [f64; 2]) -> [f64; Variable::COUNT] {
+    let mut w = [1.0; Variable::COUNT];
+    w[Variable::DeltaE as usize] = ratio[0];
+    w[Variable::DeltaR as usize] = ratio[1];
+    w
 }

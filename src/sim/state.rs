@@ -3,6 +3,7 @@
 //! Quaternion convention: `q = \[q0, q1, q2, q3\]`, scalar first, the rotation from the NED frame
 //! to body axes (the thesis's DCM, eq. 49, is `dcm_ned_to_body`).
 
+use super::powerplant::PowerState;
 use crate::fmath;
 use nalgebra::{Matrix3, Vector3, Vector4};
 
@@ -27,6 +28,9 @@ pub struct State {
     /// held over a step and updated after it (false without hysteresis; a derivative holds
     /// false).
     pub stalled: bool,
+    /// The propeller's shaft speed, battery charge drawn and fuel burnt (zero without a
+    /// propeller).
+    pub power: PowerState,
 }
 
 impl State {
@@ -39,6 +43,7 @@ impl State {
             omega_body_rps: self.omega_body_rps + d.omega_body_rps * h,
             thrust_n: self.thrust_n + d.thrust_n * h,
             stalled: self.stalled,
+            power: self.power.add_scaled(h, &d.power),
         }
     }
 
@@ -65,6 +70,7 @@ impl State {
             && self.quat.iter().all(|x| x.is_finite())
             && self.omega_body_rps.iter().all(|x| x.is_finite())
             && self.thrust_n.is_finite()
+            && self.power.is_finite()
     }
 }
 

@@ -55,6 +55,10 @@ pub struct TrimPoint {
     pub constraint_residual: [f64; 2],
     /// Levenberg-Marquardt iterations used.
     pub iterations: usize,
+    /// The engine: thrust, and a propeller's rpm, power, torque, current and voltage.
+    pub power: super::powerplant::PowerReadout,
+    /// Thrust \[N\].
+    pub thrust_n: f64,
 }
 
 impl TrimPoint {
@@ -120,14 +124,18 @@ fn point(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget, x: &[f64]) -> (Sta
         Vector3::new(-fmath::sin(theta), fmath::sin(phi) * fmath::cos(theta), fmath::cos(phi) * fmath::cos(theta)) * w;
     let controls =
         Controls { elevator_rad: g(4), aileron_rad: g(5), rudder_rad: g(6), throttle: g(7), ..Controls::default() };
-    let state = State {
+    let mut state = State {
         pos_ned_m: Vector3::new(0.0, 0.0, -target.altitude_m),
         vel_body_mps: v_air + c * cfg.env.wind_ned_mps,
         quat: q,
         omega_body_rps: omega,
-        thrust_n: ac.propulsion.thrust_command_n(controls.throttle, v),
+        thrust_n: 0.0,
         stalled: false,
+        power: Default::default(),
     };
+    // the engine in equilibrium: the thrust lag's output, or the shaft speed where the engine's
+    // torque meets the propeller's
+    super::models::settle_engine(ac, &cfg.env, &mut state, controls.throttle);
     (state, controls)
 }
 
@@ -197,6 +205,22 @@ pub fn trim(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget) -> Result<TrimP
     let mut x = DVector::from_vec(vec![alpha0, 0.0, phi0, alpha0 + target.gamma_rad, 0.0, 0.0, 0.0, 0.3]);
     clamp(&mut x);
     let f = |x: &DVector<f64>| residuals(ac, cfg, target, x.as_slice());
+    if ac.propulsion.powerplant().is_some() {
+        // a propeller gives no thrust (and no gradient) below the throttle whose shaft speed
+        // brings J under the zero-thrust J: start from the throttle of least residual on a scan
+        let mut best = f64::INFINITY;
+        let mut start = x[7];
+        for k in 1..=10 {
+            let mut y = x.clone();
+            y[7] = 0.1 * k as f64;
+            let c = f(&y).norm_squared();
+            if c < best {
+                best = c;
+                start = y[7];
+            }
+        }
+        x[7] = start;
+    }
     let mut r = f(&x);
     let mut cost = r.norm_squared();
     let mut lambda = 1e-3;
@@ -244,6 +268,7 @@ pub fn trim(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget) -> Result<TrimP
         }
     }
     let (state, controls) = point(ac, cfg, target, x.as_slice());
+    let at_trim = evaluate(ac, &cfg.env, &state, &controls, 0.0);
     let tp = TrimPoint {
         alpha_rad: x[0],
         beta_rad: x[1],
@@ -255,6 +280,8 @@ pub fn trim(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget) -> Result<TrimP
         omega_dot_residual_rps2: Vector3::new(r[3], r[4], r[5]),
         constraint_residual: [r[6], r[7]],
         iterations,
+        power: at_trim.power,
+        thrust_n: at_trim.thrust_n,
     };
     if tp.max_residual() <= 1e-8 && r[6].abs() <= 1e-8 && r[7].abs() <= 1e-8 {
         return Ok(tp);
@@ -347,6 +374,7 @@ pub fn ground_trim(
             omega_body_rps: Vector3::zeros(),
             thrust_n: 0.0,
             stalled: false,
+            power: Default::default(),
         }
     };
     let residual = |x: &[f64; 3]| {

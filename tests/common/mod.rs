@@ -213,7 +213,7 @@ pub fn rigid_body(mass_kg: f64, ixx: f64, iyy: f64, izz: f64, ixz: f64) -> x2c::
         reference: Reference { area_m2: 1.0, span_m: 1.0, chord_m: 1.0 },
         mass: MassProperties::new(mass_kg, ixx, iyy, izz, ixz).unwrap(),
         cg_from_aero_ref_m: nalgebra::Vector3::zeros(),
-        propulsion: Propulsion { model: ThrustModel::Constant { max_thrust_n: 0.0 }, lag_s: 0.0 },
+        propulsion: Propulsion::Thrust { model: ThrustModel::Constant { max_thrust_n: 0.0 }, lag_s: 0.0 },
         controls: ControlLimits::new([-1.0, 1.0], [-1.0, 1.0], [-1.0, 1.0], [None; 3]).unwrap(),
         aero: Default::default(),
         initial: InitialConditions {

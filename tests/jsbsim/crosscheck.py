@@ -22,6 +22,9 @@ V, h, theta, q, alpha and CL within 1 % of the channel's range up to x2c's CL_ma
 CL_max (the largest CL before the recovery) within 0.2 s; the break and what follows it (deep
 stall, recovery, dive): V, h, theta, q and alpha within 1 % of each one's range over the whole
 run.
+The electric X-2C-like aircraft (x2c_electric: a brushless motor on an ideal supply turning the
+APC 18x8E of JSBSim's wheel, JSBSim's brushless_dc_motor and FGPropeller) through throttle steps
+from trim over 60 s: rpm, thrust, motor current, V and h within 1 % of each one's range.
 `x2c propeller` reads the APC 18x8E propeller in JSBSim's wheel: its table and static thrust
 against the same file read here, and its thrust falling with J (propeller_check).
 
@@ -56,6 +59,50 @@ AIRCRAFT = [("x2c", None), ("navion", str(ROOT / "aircraft" / "navion")), ("x2c_
 # the moments itself, JSBSim from its AERORP to its CG location
 CG_OFFSET_M = [-0.03, 0.0, 0.02]
 DURATION_S = 30.0
+INTEGRATORS = ["rate/rotational", "rate/translational", "position/rotational", "position/translational"]
+# The electric X-2C-like aircraft (x2c new --propulsion electric's motor and propeller, on an
+# ideal supply: JSBSim's motor has no battery), the APC 18x8E from JSBSim's wheel; throttle steps
+# from trim over 60 s, never to 0 (where JSBSim's motor brakes and x2c's ESC freewheels)
+ELECTRIC = """[propulsion]
+model = "electric"
+
+[propulsion.propeller]
+table = "tables/propeller.csv"
+diameter_in = 18.0
+blades = 2
+inertia_kg_m2 = 0.001269
+rotor_inertia_kg_m2 = 0.0002
+position_m = [-0.324, 0.0, 0.0]
+rotation = "counterclockwise"
+
+[propulsion.motor]
+kv_rpm_per_v = 380.0
+resistance_ohm = 0.05
+no_load_current_a = 1.0
+supply_v = 25.2
+"""
+THROTTLE_STEPS = """description = "throttle steps from trim"
+start = "trim"
+duration_s = 60.0
+
+[[input]]
+channel = "throttle"
+shape = "step"
+start_s = 5.0
+amplitude = 0.2
+
+[[input]]
+channel = "throttle"
+shape = "step"
+start_s = 25.0
+amplitude = -0.45
+
+[[input]]
+channel = "throttle"
+shape = "step"
+start_s = 45.0
+amplitude = 0.25
+"""
 ABS_BOUND = {"V_kts": 0.05, "h_ft": 0.2, "theta_deg": 0.05, "phi_deg": 0.05, "p_dps": 0.1, "q_dps": 0.1, "r_dps": 0.1}
 
 
@@ -113,6 +160,8 @@ def main():
         failed |= ground_crosscheck(exe, work, "x2c_ground", anti_skid_package(work))
     if not only or "propeller" in only:
         failed |= propeller_check(exe, work)
+    if not only or "electric" in only:
+        failed |= electric_crosscheck(exe, work)
     if not only or "stall" in only:
         failed |= stall_crosscheck(exe, work, "x2c", [])
         failed |= stall_crosscheck(exe, work, "x2c_hyst", [hysteresis_package(work)])
@@ -169,18 +218,24 @@ def channel(ch, mine, ref, note=""):
     return not ok
 
 
-def fly_jsbsim(root, name, rows, lim, terrain_ft, record, thrust_lag_start, dt_jsbsim):
+def fly_jsbsim(root, name, rows, lim, terrain_ft, record, thrust_lag_start, dt_jsbsim, spin_up_s=0.0, after_first=None):
     """Flies the exported aircraft in JSBSim from x2c's first row with x2c's recorded controls
     (surfaces, throttle and brakes), on ground at `terrain_ft`, the thrust lag starting from
     `thrust_lag_start` (the thrust as a fraction of the maximum); calls record(fdm) at each of
-    x2c's instants."""
+    x2c's instants. With `spin_up_s`, the airframe is first held at the first row (every
+    integrator off) for that long while the propeller spins up at the first row's throttle:
+    JSBSim cannot start a propeller at a given rpm. A JSBSim engine integrates its rpm in the
+    step its throttle is set (before the airframe's next step), so its throttle is set on time,
+    not one step early. `after_first(fdm)`, when given, is called after the first JSBSim step
+    following each of x2c's instants but the last (what JSBSim computed there from that
+    instant's state and controls)."""
     dt_x = rows[1]["t_s"] - rows[0]["t_s"]
     sub = round(dt_x / dt_jsbsim)
     fdm = jsbsim.FGFDMExec(str(root))
     fdm.set_debug_level(0)
     fdm.set_dt(dt_x / sub)
     fdm.load_model(name)
-    for p in ["rate/rotational", "rate/translational", "position/rotational", "position/translational"]:
+    for p in INTEGRATORS:
         fdm[f"simulation/integrator/{p}"] = 2
     r0 = rows[0]
     fdm["ic/lat-geod-deg"] = 0.0
@@ -197,24 +252,35 @@ def fly_jsbsim(root, name, rows, lim, terrain_ft, record, thrust_lag_start, dt_j
     fdm["ic/q-rad_sec"] = math.radians(r0["q_dps"])
     fdm["ic/r-rad_sec"] = math.radians(r0["r_dps"])
 
-    def command(row):
+    def command(row, throttle_row=None):
+        fdm["fcs/throttle-cmd-norm"] = (throttle_row or row)["throttle"]
         fdm["fcs/elevator-cmd-norm"] = norm(math.radians(row["elevator_deg"]), lim["elevator"])
         fdm["fcs/aileron-cmd-norm"] = -norm(math.radians(row["aileron_deg"]), lim["aileron"])
         fdm["fcs/rudder-cmd-norm"] = -norm(math.radians(row["rudder_deg"]), lim["rudder"])
-        fdm["fcs/throttle-cmd-norm"] = row["throttle"]
         for side in ["left", "right", "center"]:
             fdm[f"fcs/{side}-brake-cmd-norm"] = row["brake"]
 
     command(r0)
     fdm["fcs/x2c/throttle-initial"] = thrust_lag_start
+    if spin_up_s > 0.0:
+        for p in INTEGRATORS:
+            fdm[f"simulation/integrator/{p}"] = 0
     fdm.run_ic()
+    if spin_up_s > 0.0:
+        for _ in range(round(spin_up_s / (dt_x / sub))):
+            fdm.run()
+        for p in INTEGRATORS:
+            fdm[f"simulation/integrator/{p}"] = 2
     n = 0
     for k in range(len(rows)):
         if k > 0:
-            for _ in range(sub):
-                command(rows[min((n + 1) // sub, len(rows) - 1)])
+            for j in range(sub):
+                early = rows[min((n + 1) // sub, len(rows) - 1)]
+                command(early, rows[n // sub] if spin_up_s > 0.0 else None)
                 fdm.run()
                 n += 1
+                if j == 0 and after_first is not None:
+                    after_first(fdm)
         record(fdm)
     return dt_x / sub
 
@@ -347,6 +413,44 @@ def stall_crosscheck(exe, work, name, package):
         ok = len(sx) == len(sj) == 2 and all(a[1] == b[1] and abs(a[0] - b[0]) <= 2.0 / 120.0 for a, b in zip(sx, sj))
         failed |= not ok
         print(f"  {'hysteresis switches':22s} x2c {[round(a, 4) for a, _ in sx]}  JSBSim {[round(a, 4) for a, _ in sj]} s  bound 2 steps (0.0167 s)  {'ok' if ok else 'FAIL'}")
+    return failed
+
+
+def electric_crosscheck(exe, work):
+    """The electric aircraft's throttle steps in both; returns whether a bound failed."""
+    name = "x2c_electric"
+    pkg = package_copy(work, name, "[propulsion]\nmax_thrust_lbf = 12.0\nlag_s = 0.5\n", ELECTRIC)
+    venv_engine = Path(jsbsim.get_default_root_dir()) / "engine" / "APC_18x8E.xml"
+    subprocess.run([exe, "propeller", "--jsbsim", str(venv_engine), "--out", str(Path(pkg) / "tables" / "propeller.csv"), "--force"], check=True, stdout=subprocess.DEVNULL)
+    man = work / "throttle-steps.toml"
+    man.write_text(THROTTLE_STEPS)
+    root = work / f"jsbsim-{name}"
+    subprocess.run([exe, "export", "jsbsim", pkg, "--out", str(root), "--flat-earth", "--force"], check=True, stdout=subprocess.DEVNULL)
+    xml = (root / "aircraft" / name / f"{name}.xml").read_text()
+    lim = {n: limits(xml, n) for n in ["elevator", "aileron", "rudder"]}
+    out = work / f"{name}.csv"
+    subprocess.run([exe, "run", pkg, "--maneuver", str(man), "--out", str(out), "--force"], check=True, stdout=subprocess.DEVNULL)
+    rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(out.open())]
+    got = []
+
+    def record(fdm):
+        got.append({
+            "rpm": fdm["propulsion/engine[0]/propeller-rpm"],
+            "thrust_n": fdm["propulsion/engine[0]/thrust-lbs"] * 4.4482216152605,
+            "V_kts": fdm["velocities/vt-fps"] * M_PER_FT / (1852.0 / 3600.0),
+            "h_ft": fdm["position/h-sl-ft"],
+        })
+
+    currents = []
+    dt_j = fly_jsbsim(root, name, rows, lim, rows[0]["alt_ft"] - 5000.0, record, rows[0]["throttle"], DT_JSBSIM, spin_up_s=3.0,
+                      after_first=lambda fdm: currents.append(fdm["propulsion/engine[0]/current-amperes"]))
+    print(f"{name} throttle steps: {len(rows)} samples, JSBSim dt {dt_j:.6f} s (propeller spun up for 3 s, airframe held)")
+    failed = False
+    for ch, col in [("rpm", "rpm"), ("thrust_n", "thrust_n"), ("V_kts", "tas_kts"), ("h_ft", "alt_ft")]:
+        failed |= channel(ch, [g[ch] for g in got], [r[col] for r in rows])
+    # x2c's row k shows the current at row k's state and throttle; JSBSim computes it in its
+    # first step after that instant (its motor runs before it integrates the shaft)
+    failed |= channel("current_a", currents, [r["motor_current_a"] for r in rows[:-1]], " (JSBSim's first step after each row)")
     return failed
 
 

@@ -7,10 +7,16 @@
 //! touch), `event_code` (the [`Event::code`] of what happened since the row before: 1
 //! touchdown, 2 lift-off, 3 crash ...; the text of each event goes to the events log), then per
 //! contact of the package `wow_NAME` (0 or 1) and `gear_force_NAME_n` (its normal force).
+//!
+//! With a propeller, its columns follow ([`power_columns`]): `rpm`, `shaft_power_w`,
+//! `prop_torque_nm`, `advance_ratio`; with an electric motor also `current_a` (the battery's),
+//! `battery_v` (at the terminals), `battery_soc` (0..1) and `motor_current_a`; with a piston
+//! engine that has a fuel consumption, `fuel_flow_kg_s` and `fuel_used_kg`.
 
 use crate::session::{Event, Sink};
 use crate::sim::aircraft::Aircraft;
 use crate::sim::engine::Sample;
+use crate::sim::powerplant::Engine;
 use crate::units;
 use std::io::Write;
 
@@ -125,7 +131,51 @@ pub fn row(s: &Sample) -> [f64; 49] {
     ]
 }
 
-/// Every column name of a recording of `ac`: the fixed ones, then the ground's.
+/// Which propeller columns a recording of `ac` has.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum PowerColumns {
+    None,
+    Electric,
+    Piston { fuel: bool },
+}
+
+fn power_kind(ac: &Aircraft) -> PowerColumns {
+    match ac.propulsion.powerplant().map(|p| &p.engine) {
+        None => PowerColumns::None,
+        Some(Engine::Electric(_)) => PowerColumns::Electric,
+        Some(Engine::Piston(p)) => PowerColumns::Piston { fuel: p.bsfc_kg_per_j.is_some() },
+    }
+}
+
+/// The propeller's column names for `ac` (none without a propeller).
+pub fn power_columns(ac: &Aircraft) -> Vec<&'static str> {
+    let mut v = Vec::new();
+    let kind = power_kind(ac);
+    if kind != PowerColumns::None {
+        v.extend(["rpm", "shaft_power_w", "prop_torque_nm", "advance_ratio"]);
+    }
+    match kind {
+        PowerColumns::Electric => v.extend(["current_a", "battery_v", "battery_soc", "motor_current_a"]),
+        PowerColumns::Piston { fuel: true } => v.extend(["fuel_flow_kg_s", "fuel_used_kg"]),
+        _ => {}
+    }
+    v
+}
+
+/// The propeller's values of `s` in [`power_columns`] order.
+fn power_row(kind: PowerColumns, s: &Sample, out: &mut Vec<f64>) {
+    let p = &s.power;
+    if kind != PowerColumns::None {
+        out.extend([p.rpm, p.shaft_power_w, p.prop_torque_nm, p.advance_ratio]);
+    }
+    match kind {
+        PowerColumns::Electric => out.extend([p.current_a, p.battery_v, p.battery_soc, p.motor_current_a]),
+        PowerColumns::Piston { fuel: true } => out.extend([p.fuel_flow_kg_s, s.state.power.fuel_kg]),
+        _ => {}
+    }
+}
+
+/// Every column name of a recording of `ac`: the fixed ones, the ground's, the propeller's.
 pub fn columns(ac: &Aircraft) -> Vec<String> {
     let mut v: Vec<String> = COLUMNS.iter().map(|c| c.to_string()).collect();
     v.extend(["agl_ft", "on_ground", "event_code"].map(String::from));
@@ -133,6 +183,7 @@ pub fn columns(ac: &Aircraft) -> Vec<String> {
         v.push(format!("wow_{}", c.name));
         v.push(format!("gear_force_{}_n", c.name));
     }
+    v.extend(power_columns(ac).into_iter().map(String::from));
     v
 }
 
@@ -142,13 +193,22 @@ pub struct Recorder<W: Write> {
     rows: u64,
     contacts: usize,
     pending_event: u8,
+    power: PowerColumns,
+    power_values: Vec<f64>,
 }
 
 impl<W: Write> Recorder<W> {
     /// Starts a recording of `ac`: writes the header.
     pub fn new(mut out: W, ac: &Aircraft) -> std::io::Result<Self> {
         writeln!(out, "{}", columns(ac).join(","))?;
-        Ok(Recorder { out, rows: 0, contacts: ac.ground.contacts.len(), pending_event: 0 })
+        Ok(Recorder {
+            out,
+            rows: 0,
+            contacts: ac.ground.contacts.len(),
+            pending_event: 0,
+            power: power_kind(ac),
+            power_values: Vec::with_capacity(8),
+        })
     }
 
     /// Writes one sample.
@@ -170,6 +230,11 @@ impl<W: Write> Recorder<W> {
         for c in s.contacts.states.iter().take(self.contacts) {
             push(if c.touching() { 1.0 } else { 0.0 }, false);
             push(c.normal_n, false);
+        }
+        self.power_values.clear();
+        power_row(self.power, s, &mut self.power_values);
+        for v in &self.power_values {
+            push(*v, false);
         }
         line.push('\n');
         self.out.write_all(line.as_bytes())?;

@@ -48,8 +48,11 @@ pub struct FdmContext {
     pub limits: ControlLimits,
     /// Protocol version written in the packet.
     pub version: u32,
-    /// Engine rpm at full throttle, for the propeller animation (display only).
+    /// Engine rpm at full throttle, for the propeller animation of an aircraft without a
+    /// propeller model (display only; with one, its shaft speed is sent).
     pub rpm_full: f64,
+    /// The aircraft has a propeller model: `rpm[0]` is its shaft speed.
+    pub propeller: bool,
     /// Which contacts are the first three wheels (FGNetFDM carries 3), and each one's largest
     /// steering angle \[rad\] (0 for a fixed wheel).
     pub wheels: [Option<(usize, f64)>; 3],
@@ -75,6 +78,7 @@ impl FdmContext {
             limits: ac.controls,
             version,
             rpm_full: 2500.0,
+            propeller: ac.propulsion.powerplant().is_some(),
             wheels: fdm_wheels(ac),
             unix_time_s: 0,
             stall_alpha_rad: crate::sim::stall::StallReport::of(&ac.aero)
@@ -103,7 +107,7 @@ impl FdmPacket {
         let fps = |v: f64| (v / M_PER_FT) as f32;
         let rho0 = crate::atmos::P0_PA / (crate::atmos::R_AIR * crate::atmos::T0_K);
         let eas_kts = s.air.tas_mps * (s.air.air.density_kg_m3 / rho0).sqrt() / MPS_PER_KT;
-        let rpm = (cx.rpm_full * s.controls.throttle) as f32;
+        let rpm = if cx.propeller { s.power.rpm } else { cx.rpm_full * s.controls.throttle } as f32;
         FdmPacket {
             version: cx.version,
             longitude_rad: g.lon_rad,

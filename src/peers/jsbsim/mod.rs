@@ -23,7 +23,8 @@
 pub mod propeller;
 
 use crate::sim::aero::{Coefficient, Extrapolation, Variable};
-use crate::sim::aircraft::{Aircraft, ThrustModel};
+use crate::sim::aircraft::{Aircraft, Propulsion, ThrustModel};
+use crate::sim::powerplant::{Engine, Powerplant};
 use crate::units::{KG_M2_PER_SLUG_FT2, M_PER_FT, N_PER_LBF};
 use std::fmt::Write;
 
@@ -352,42 +353,22 @@ pub fn aircraft_xml(ac: &Aircraft, opt: &ExportOptions) -> String {
     );
     let _ = writeln!(x, "  </mass_balance>");
     x.push_str(&ground_reactions(ac, &cg, weight_lbf));
-    let _ = writeln!(x, "  <propulsion/>");
-    // thrust
-    let max_lbf = match &ac.propulsion.model {
-        ThrustModel::Constant { max_thrust_n } | ThrustModel::Table { max_thrust_n, .. } => max_thrust_n / N_PER_LBF,
-    };
-    let _ = writeln!(x, "  <external_reactions>");
-    let _ = writeln!(x, "    <force name=\"thrust\" frame=\"BODY\">");
-    let _ = writeln!(
-        x,
-        "      <function>\n        <product>\n          <property>fcs/x2c/throttle-pos</property>\n          <value>{max_lbf:.17e}</value>"
-    );
-    if let ThrustModel::Table { tas_mps, fraction, .. } = &ac.propulsion.model {
-        let _ = writeln!(
-            x,
-            "          <table>\n            <independentVar lookup=\"row\">velocities/vtrue-fps</independentVar>\n            <tableData>"
-        );
-        for (v, f) in tas_mps.iter().zip(fraction) {
-            let _ = writeln!(x, "              {:.17e} {f:.17e}", ft(*v));
+    match &ac.propulsion {
+        Propulsion::Thrust { model, .. } => {
+            let _ = writeln!(x, "  <propulsion/>");
+            x.push_str(&thrust_force(model, &cg));
         }
-        let _ = writeln!(x, "            </tableData>\n          </table>");
+        Propulsion::Propeller(p) => x.push_str(&propulsion_xml(&ac.name, p, &cg)),
     }
-    let _ = writeln!(x, "        </product>\n      </function>");
-    // through the c.g., as in x2c
-    let _ = writeln!(
-        x,
-        "      <location unit=\"FT\"><x>{:.17e}</x><y>{:.17e}</y><z>{:.17e}</z></location>",
-        cg[0], cg[1], cg[2]
-    );
-    let _ = writeln!(x, "      <direction><x>1</x><y>0</y><z>0</z></direction>");
-    let _ = writeln!(x, "    </force>");
-    let _ = writeln!(x, "  </external_reactions>");
     // flight controls
     let l = &ac.controls;
     let _ = writeln!(x, "  <flight_control name=\"x2c\">");
-    // no JSBSim engine, so the throttle command is declared here
-    let _ = writeln!(x, "    <property value=\"0\">fcs/throttle-cmd-norm</property>");
+    let lag_s = ac.propulsion.lag_s();
+    let engine = ac.propulsion.powerplant().is_some();
+    if !engine {
+        // no JSBSim engine, so the throttle command is declared here
+        let _ = writeln!(x, "    <property value=\"0\">fcs/throttle-cmd-norm</property>");
+    }
     // the throttle a run starts at in steady flight (the thrust lag starts from it)
     let _ = writeln!(x, "    <property value=\"0\">fcs/x2c/throttle-initial</property>");
     let _ = x.write_str(&surface_channel(
@@ -419,13 +400,19 @@ pub fn aircraft_xml(ac: &Aircraft, opt: &ExportOptions) -> String {
         x,
         "      <pure_gain name=\"fcs/x2c/throttle-cmd\">\n        <input>fcs/throttle-cmd-norm</input>\n        <gain>1</gain>\n        <clipto><min>0</min><max>1</max></clipto>\n      </pure_gain>"
     );
-    if ac.propulsion.lag_s > 0.0 {
+    if engine {
+        // the engine's throttle, clipped to 0..1 as x2c's (JSBSim's own copy does not clip)
+        let _ = writeln!(
+            x,
+            "      <pure_gain name=\"fcs/x2c/throttle-engine\">\n        <input>fcs/x2c/throttle-cmd</input>\n        <gain>1</gain>\n        <output>fcs/throttle-pos-norm[0]</output>\n      </pure_gain>"
+        );
+    } else if lag_s > 0.0 {
         // the lag acts on the change from fcs/x2c/throttle-initial, so that a run can start
         // in steady flight (JSBSim's filters start from 0)
         let _ = writeln!(
             x,
             "      <summer name=\"fcs/x2c/throttle-change\">\n        <input>fcs/x2c/throttle-cmd</input>\n        <input>-fcs/x2c/throttle-initial</input>\n      </summer>\n      <lag_filter name=\"fcs/x2c/throttle-change-lagged\">\n        <input>fcs/x2c/throttle-change</input>\n        <c1>{:.17e}</c1>\n      </lag_filter>\n      <summer name=\"fcs/x2c/throttle-lagged\">\n        <input>fcs/x2c/throttle-change-lagged</input>\n        <input>fcs/x2c/throttle-initial</input>\n        <output>fcs/x2c/throttle-pos</output>\n      </summer>",
-            1.0 / ac.propulsion.lag_s
+            1.0 / lag_s
         );
     } else {
         let _ = writeln!(
@@ -587,5 +574,170 @@ fn ground_reactions(ac: &Aircraft, cg: &[f64; 3], weight_lbf: f64) -> String {
         let _ = writeln!(x, "    </contact>");
     }
     let _ = writeln!(x, "  </ground_reactions>");
+    x
+}
+
+/// The `<propulsion>` of a propeller: one engine (`engine/NAME-engine.xml`) turning one
+/// thruster (`engine/NAME-prop.xml`, [`engine_files`]) at the disc, `cg` the c.g. in the
+/// structural frame \[ft\].
+fn propulsion_xml(name: &str, p: &Powerplant, cg: &[f64; 3]) -> String {
+    let inch = |m: f64| m / crate::units::M_PER_IN;
+    // the disc from the c.g. in body axes to the structural frame (x aft, y right, z up)
+    let r = &p.position_m;
+    let loc = [cg[0] * 12.0 - inch(r.x), cg[1] * 12.0 + inch(r.y), cg[2] * 12.0 - inch(r.z)];
+    let a = &p.axis;
+    let yaw = a.y.atan2(a.x).to_degrees();
+    let pitch = (-a.z).atan2(a.x.hypot(a.y)).to_degrees();
+    let mut x = String::new();
+    let _ = writeln!(x, "  <propulsion>");
+    let _ = writeln!(x, "    <engine file=\"{}\">", engine_file_stem(name, "engine"));
+    let _ = writeln!(x, "      <thruster file=\"{}\">", engine_file_stem(name, "prop"));
+    let _ = writeln!(
+        x,
+        "        <location unit=\"IN\"><x>{:.17e}</x><y>{:.17e}</y><z>{:.17e}</z></location>",
+        loc[0], loc[1], loc[2]
+    );
+    let _ = writeln!(
+        x,
+        "        <orient unit=\"DEG\"><roll>0</roll><pitch>{pitch:.17e}</pitch><yaw>{yaw:.17e}</yaw></orient>"
+    );
+    let _ = writeln!(x, "        <sense>{}</sense>", if p.sense > 0.0 { 1 } else { -1 });
+    // JSBSim's P-factor is a shift in inches per radian too, but with its own signs
+    // (docs/jsbsim.md); x2c's is written for reference
+    let _ = writeln!(x, "        <p_factor>{:.17e}</p_factor>", inch(p.p_factor_m_per_rad.abs()));
+    let _ = writeln!(x, "      </thruster>");
+    let _ = writeln!(x, "    </engine>");
+    let _ = writeln!(x, "  </propulsion>");
+    x
+}
+
+/// The file name (without `.xml`) of the aircraft's engine or propeller in JSBSim's `engine/`.
+pub fn engine_file_stem(name: &str, part: &str) -> String {
+    format!("{name}-{part}")
+}
+
+/// The engine and propeller files of a propeller aircraft, for the JSBSim root's `engine/`
+/// directory: (file name, text). None for the `thrust` model.
+///
+/// - The propeller: diameter, blades, the rotor's whole polar inertia (JSBSim has only the
+///   propeller's: the motor's or crankshaft's is added to it), `C_THRUST` and `C_POWER`
+///   against J, version 1.1 (the gyroscopic moment with its physical sign).
+/// - An electric motor: JSBSim's `brushless_dc_motor` with `maxvolts` the supply's voltage
+///   (a battery's open-circuit voltage at its initial charge: JSBSim has no battery, no sag).
+/// - A piston engine: JSBSim's `electric_engine` (power x throttle at any rpm) with the map's
+///   largest power; JSBSim's piston engine is built from displacement and manifold pressure
+///   and cannot take a power table, so this export differs from x2c off the map's peak.
+pub fn engine_files(ac: &Aircraft) -> Vec<(String, String)> {
+    let Some(p) = ac.propulsion.powerplant() else { return Vec::new() };
+    let stem = |part: &str| engine_file_stem(&ac.name, part);
+    let mut prop = String::new();
+    let _ = writeln!(prop, "<?xml version=\"1.0\"?>");
+    let _ = writeln!(
+        prop,
+        "<!-- Written by x2c {} from the package `{}`. -->",
+        env!("CARGO_PKG_VERSION"),
+        xml_escape(&ac.name)
+    );
+    let _ = writeln!(prop, "<propeller name=\"{}\" version=\"1.1\">", stem("prop"));
+    let _ = writeln!(prop, "  <ixx unit=\"KG*M2\">{:.17e}</ixx>", p.rotor_inertia_kg_m2);
+    let _ =
+        writeln!(prop, "  <diameter unit=\"IN\">{:.17e}</diameter>", p.propeller.diameter_m / crate::units::M_PER_IN);
+    let _ = writeln!(prop, "  <numblades>{}</numblades>", p.propeller.blades);
+    let _ = writeln!(prop, "  <constspeed>0</constspeed>");
+    for (name, col) in [("C_THRUST", 1), ("C_POWER", 2)] {
+        let _ = writeln!(prop, "  <table name=\"{name}\" type=\"internal\">\n    <tableData>");
+        for (j, ct, cp) in p.propeller.table.rows() {
+            let _ = writeln!(prop, "      {j:.17e} {:.17e}", if col == 1 { ct } else { cp });
+        }
+        let _ = writeln!(prop, "    </tableData>\n  </table>");
+    }
+    let _ = writeln!(prop, "</propeller>");
+    let mut engine = String::new();
+    let _ = writeln!(engine, "<?xml version=\"1.0\"?>");
+    let _ = writeln!(
+        engine,
+        "<!-- Written by x2c {} from the package `{}`. -->",
+        env!("CARGO_PKG_VERSION"),
+        xml_escape(&ac.name)
+    );
+    match &p.engine {
+        Engine::Electric(e) => {
+            let m = &e.motor;
+            let _ = writeln!(engine, "<brushless_dc_motor name=\"{}\">", stem("engine"));
+            let _ = writeln!(engine, "  <maxvolts unit=\"VOLTS\">{:.17e}</maxvolts>", e.full_voltage_v());
+            let _ = writeln!(engine, "  <velocityconstant>{:.17e}</velocityconstant>", m.kv_rpm_per_v);
+            let _ = writeln!(engine, "  <coilresistance unit=\"OHMS\">{:.17e}</coilresistance>", m.resistance_ohm);
+            let _ = writeln!(engine, "  <noloadcurrent unit=\"AMPERES\">{:.17e}</noloadcurrent>", m.no_load_current_a);
+            let _ = writeln!(engine, "</brushless_dc_motor>");
+        }
+        Engine::Piston(pe) => {
+            let _ = writeln!(engine, "<electric_engine name=\"{}\">", stem("engine"));
+            let _ = writeln!(engine, "  <power unit=\"WATTS\">{:.17e}</power>", pe.power.max_w());
+            let _ = writeln!(engine, "</electric_engine>");
+        }
+    }
+    vec![(format!("{}.xml", stem("prop")), prop), (format!("{}.xml", stem("engine")), engine)]
+}
+
+/// What the JSBSim export of `ac` cannot carry, in words (empty when it carries everything).
+pub fn export_caveats(ac: &Aircraft) -> Vec<String> {
+    let mut v = Vec::new();
+    let Some(p) = ac.propulsion.powerplant() else { return v };
+    if p.slipstream.is_some() {
+        v.push("JSBSim has no slipstream model: the exported elevator and rudder see the free stream".into());
+    }
+    if p.p_factor_m_per_rad != 0.0 {
+        v.push("JSBSim's P-factor uses its own signs (docs/jsbsim.md): it will not match x2c's".into());
+    }
+    match &p.engine {
+        Engine::Electric(e) if matches!(e.supply, crate::sim::powerplant::Supply::Battery(_)) => v.push(
+            "JSBSim's motor has no battery: it runs on a constant supply at the battery's full open-circuit voltage".into(),
+        ),
+        Engine::Electric(e) if !e.brake => v.push(
+            "JSBSim's motor brakes at zero throttle (it shorts the coil), where this ESC lets it freewheel".into(),
+        ),
+        Engine::Electric(_) => {}
+        Engine::Piston(_) => v.push(
+            "JSBSim cannot take a piston power table: the export is an electric engine of the map's peak power at any rpm"
+                .into(),
+        ),
+    }
+    v
+}
+
+/// The `thrust` model as an external force along body x at the c.g. (`cg`, structural frame
+/// \[ft\]), throttle-pos x the maximum (x the TAS table).
+fn thrust_force(model: &ThrustModel, cg: &[f64; 3]) -> String {
+    let ft = |m: f64| m / M_PER_FT;
+    let mut x = String::new();
+    let max_lbf = match model {
+        ThrustModel::Constant { max_thrust_n } | ThrustModel::Table { max_thrust_n, .. } => max_thrust_n / N_PER_LBF,
+    };
+    let _ = writeln!(x, "  <external_reactions>");
+    let _ = writeln!(x, "    <force name=\"thrust\" frame=\"BODY\">");
+    let _ = writeln!(
+        x,
+        "      <function>\n        <product>\n          <property>fcs/x2c/throttle-pos</property>\n          <value>{max_lbf:.17e}</value>"
+    );
+    if let ThrustModel::Table { tas_mps, fraction, .. } = model {
+        let _ = writeln!(
+            x,
+            "          <table>\n            <independentVar lookup=\"row\">velocities/vtrue-fps</independentVar>\n            <tableData>"
+        );
+        for (v, f) in tas_mps.iter().zip(fraction) {
+            let _ = writeln!(x, "              {:.17e} {f:.17e}", ft(*v));
+        }
+        let _ = writeln!(x, "            </tableData>\n          </table>");
+    }
+    let _ = writeln!(x, "        </product>\n      </function>");
+    // through the c.g., as in x2c
+    let _ = writeln!(
+        x,
+        "      <location unit=\"FT\"><x>{:.17e}</x><y>{:.17e}</y><z>{:.17e}</z></location>",
+        cg[0], cg[1], cg[2]
+    );
+    let _ = writeln!(x, "      <direction><x>1</x><y>0</y><z>0</z></direction>");
+    let _ = writeln!(x, "    </force>");
+    let _ = writeln!(x, "  </external_reactions>");
     x
 }
