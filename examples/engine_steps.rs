@@ -1,7 +1,8 @@
 //! N engine steps of the embedded X-2C, for counting instructions per step with valgrind
 //! (repeatable, unlike wall time on a shared machine): `benches/instructions.sh`.
 //!
-//! Usage: `engine_steps N [flight|ground|stall]` (N = 0 measures the setup alone). `flight`:
+//! Usage: `engine_steps N [flight|ground|stall] [PACKAGE]` (N = 0 measures the setup alone;
+//! PACKAGE, a directory, in place of the embedded X-2C). `flight`:
 //! from trim at the package's condition, a small elevator step. `stall`: the same trim with the
 //! elevator full up, 3 km higher, after 5 s of it (in the setup) the aircraft deep in the stall, the stall
 //! model blending every evaluation. `ground`: parked on the runway on
@@ -12,7 +13,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let n: u64 = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(0);
     let mode = std::env::args().nth(2).unwrap_or_default();
     let ground = mode == "ground";
-    let pkg = x2c::package::Package::embedded()?;
+    let pkg = match std::env::args().nth(3) {
+        Some(dir) => x2c::package::Package::load(std::path::Path::new(&dir))?,
+        None => x2c::package::Package::embedded()?,
+    };
     let ac = pkg.aircraft().map_err(|e| format!("{e:?}"))?;
     let (mut sim, cmd) = if ground {
         let cfg = x2c::sim::engine::SimConfig::for_aircraft(&ac, 1.0 / 120.0);

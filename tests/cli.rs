@@ -190,9 +190,20 @@ fn environment_flags() {
     let o = x2c().args(["trim", "--wind-ned-mps", "1,2"]).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("three finite numbers"));
+    // the thesis's symmetric thrust: no propeller torque to trim with sideslip
     let tmp = tempfile::tempdir().unwrap();
+    let thesis = common::thesis_package(tmp.path());
     let csv = tmp.path().join("w.csv");
-    run_ok(&["run", "--duration", "2", "--wind-ned-mps", "0,5,0", "--out", csv.to_str().unwrap()]);
+    run_ok(&[
+        "run",
+        thesis.to_str().unwrap(),
+        "--duration",
+        "2",
+        "--wind-ned-mps",
+        "0,5,0",
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
     let text = std::fs::read_to_string(&csv).unwrap();
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let last: Vec<&str> = text.lines().last().unwrap().split(',').collect();
@@ -223,7 +234,8 @@ fn import_without_airframe_is_a_draft_that_check_explains() {
 #[test]
 fn thrust_table_and_out_of_range_report() {
     let tmp = tempfile::tempdir().unwrap();
-    let pkg = common::scratch_package(tmp.path());
+    let pkg = common::thesis_package(tmp.path());
+    let thesis = common::thesis_package(&tmp.path().join("thesis"));
     let toml = std::fs::read_to_string(pkg.join("aircraft.toml")).unwrap();
     std::fs::write(
         pkg.join("aircraft.toml"),
@@ -233,7 +245,8 @@ fn thrust_table_and_out_of_range_report() {
     std::fs::write(pkg.join("tables/thrust.csv"), "tas_kts,fraction\n0,1.0\n90,0.5\n").unwrap();
     let with_table: serde_json::Value =
         serde_json::from_str(&run_ok(&["trim", pkg.to_str().unwrap(), "--json"])).unwrap();
-    let without: serde_json::Value = serde_json::from_str(&run_ok(&["trim", "--json"])).unwrap();
+    let without: serde_json::Value =
+        serde_json::from_str(&run_ok(&["trim", thesis.to_str().unwrap(), "--json"])).unwrap();
     // at 45 kt the engine gives 75 % of its static thrust, so trim needs 1/0.75 the throttle
     let ratio = with_table["throttle"].as_f64().unwrap() / without["throttle"].as_f64().unwrap();
     assert!((ratio - 1.0 / 0.75).abs() < 1e-6, "{ratio}");

@@ -46,8 +46,11 @@ fn round_trip_is_exact() {
 
 #[test]
 fn stronger_elevator_shows_a_pitch_error() {
+    // the thesis's configuration: its symmetric thrust leaves the lateral motion untouched by
+    // a longitudinal change (a propeller's gyroscopic moment would couple them)
     let tmp = tempfile::tempdir().unwrap();
-    let variant = common::scratch_package(tmp.path());
+    let variant = common::thesis_package(tmp.path());
+    let thesis = common::thesis_package(&tmp.path().join("thesis"));
     // Cm against delta_e, 10 % stronger
     let t = std::fs::read_to_string(variant.join("tables/delta_e.csv")).unwrap();
     let mut out = String::new();
@@ -67,8 +70,8 @@ fn stronger_elevator_shows_a_pitch_error() {
     let log = tmp.path().join("variant.csv");
     let m = repo("aircraft/x2c/maneuvers/elevator-doublet.toml");
     run_log(Some(&variant), &log, m.to_str().unwrap());
-    let r = rms(&[log.as_os_str()]);
-    eprintln!("Cm_de x 1.1 against the shipped package: {r:?}");
+    let r = rms(&[log.as_os_str(), "--package".as_ref(), thesis.as_os_str()]);
+    eprintln!("Cm_de x 1.1 against the thesis's package: {r:?}");
     assert!(r["q_dps"] > 0.3, "clear pitch-rate error: {}", r["q_dps"]);
     assert!(r["theta_deg"] > 0.5, "and pitch-attitude error: {}", r["theta_deg"]);
     assert!(r["p_dps"] < 1e-9, "no lateral error");
@@ -78,12 +81,15 @@ fn stronger_elevator_shows_a_pitch_error() {
 }
 
 /// An x2c log rewritten with Piccolo's column names and SI units, read through the shipped
-/// mapping (attitude, rates, altitude, TAS and VDown, no body velocities), replays to ~0.
+/// mapping (attitude, rates, altitude, TAS and VDown, no body velocities), replays to ~0. The
+/// replay starts without sideslip (the log has none), so the run is the thesis's configuration,
+/// whose trim has none either (a propeller's torque trims with a little).
 #[test]
 fn piccolo_style_log_through_the_shipped_mapping() {
     let tmp = tempfile::tempdir().unwrap();
+    let thesis = common::thesis_package(&tmp.path().join("thesis"));
     let log = tmp.path().join("x2c.csv");
-    run_log(None, &log, "elevator-doublet");
+    run_log(Some(&thesis), &log, "elevator-doublet");
     let text = std::fs::read_to_string(&log).unwrap();
     let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
     let col = |n: &str| header.iter().position(|h| *h == n).unwrap();
@@ -113,7 +119,7 @@ fn piccolo_style_log_through_the_shipped_mapping() {
     let pic = tmp.path().join("piccolo.csv");
     std::fs::write(&pic, out).unwrap();
     let map = repo("aircraft/x2c/maps/piccolo.toml");
-    let r = rms(&[pic.as_os_str(), "--map".as_ref(), map.as_os_str()]);
+    let r = rms(&[pic.as_os_str(), "--map".as_ref(), map.as_os_str(), "--package".as_ref(), thesis.as_os_str()]);
     assert_eq!(r.len(), 8);
     for (ch, v) in &r {
         assert!(*v < 1e-6, "{ch}: RMS {v}");

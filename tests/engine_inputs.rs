@@ -2,10 +2,8 @@
 
 mod common;
 
-use common::repo;
 use nalgebra::Vector3;
 use x2c::io::read::maneuver as maneuver_file;
-use x2c::package::Package;
 use x2c::sim::aircraft::{Aircraft, Controls};
 use x2c::sim::engine::{Sim, SimConfig};
 use x2c::sim::maneuver::{Channel, Input, Maneuver, Shape};
@@ -13,7 +11,7 @@ use x2c::sim::models::Environment;
 use x2c::sim::trim::{TrimTarget, trim};
 
 fn x2c_aircraft() -> Aircraft {
-    Package::load(&repo("aircraft/x2c")).unwrap().aircraft().unwrap()
+    common::thesis().aircraft().unwrap()
 }
 
 /// A replayed history is interpolated linearly between its samples and held beyond them; in

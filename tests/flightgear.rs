@@ -334,11 +334,14 @@ fn x2c_drives_a_real_flightgear() {
     let c = common::read_columns(&ctrl_rec);
     let (a, e, th) =
         (*c["aileron_deg"].last().unwrap(), *c["elevator_deg"].last().unwrap(), *c["throttle"].last().unwrap());
-    let e_trim = c["elevator_deg"][0];
-    eprintln!("FlightGear's controls: aileron {a} deg, elevator {e} deg (trim {e_trim}), throttle {th}");
-    // stick half right = half of the -20 deg aileron limit; a quarter back = a quarter of the way
-    // from the trim to -20 deg
-    assert!((a - (-10.0)).abs() < 1e-9, "aileron {a}");
+    let (e_trim, a_trim) = (c["elevator_deg"][0], c["aileron_deg"][0]);
+    eprintln!(
+        "FlightGear's controls: aileron {a} deg (trim {a_trim}), elevator {e} deg (trim {e_trim}), throttle {th}"
+    );
+    // stick half right = half of the way from the trim (the propeller's torque trimmed with a
+    // little aileron) to the -20 deg aileron limit; a quarter back = a quarter of the way from
+    // the trim to -20 deg
+    assert!((a - (a_trim + 0.5 * (-20.0 - a_trim))).abs() < 1e-9, "aileron {a}");
     assert!((e - (e_trim + 0.25 * (-20.0 - e_trim))).abs() < 1e-6, "elevator {e}");
     assert!((th - 0.8).abs() < 1e-6, "throttle {th}");
 
@@ -347,7 +350,7 @@ fn x2c_drives_a_real_flightgear() {
     // FGNetFDM packets, and the field's height), then climbing away
     let to_packets = dir.path().join("takeoff-sent.csv");
     let fly = common::x2c()
-        .args(["fly", "--input", "script", "takeoff", "--duration", "25", "--no-record", "--fg"])
+        .args(["fly", "--input", "script", "takeoff", "--duration", "40", "--no-record", "--fg"])
         .arg(format!("127.0.0.1:{fdm_port}"))
         .arg("--fg-log")
         .arg(&to_packets)
@@ -360,7 +363,7 @@ fn x2c_drives_a_real_flightgear() {
     type Read = (f64, f64, Option<f64>, Option<f64>, Option<f64>);
     let mut to_reads: Vec<Read> = Vec::new();
     let started = Instant::now();
-    while started.elapsed() < Duration::from_secs(24) {
+    while started.elapsed() < Duration::from_secs(39) {
         let before = unix_s();
         let alt = curl_json(http_port, "position/altitude-ft");
         let wow = curl_json(http_port, "gear/gear[1]/wow");

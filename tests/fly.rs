@@ -689,11 +689,15 @@ fn fly_warns_on_a_disconnect_and_flies_on() {
     let cols = common::read_columns(&rec);
     let t = &cols["t_s"];
     assert!((t.last().unwrap() - 6.0).abs() < 1e-9);
-    // during the loss the aileron is back at trim (0)
+    // during the loss the aileron is back at trim (the propeller's torque trimmed with a
+    // little aileron); half right stick is half of the way from the trim to the -20 deg limit
+    let trim = cols["aileron_deg"][0];
     let i = t.iter().position(|&x| x >= 4.0).unwrap();
-    assert_eq!(cols["aileron_deg"][i], 0.0);
+    assert_eq!(cols["aileron_deg"][i], trim);
     let j = t.iter().position(|&x| x >= 2.0).unwrap();
-    assert!((cols["aileron_deg"][j] - (-10.0)).abs() < 1e-9, "half right stick = -10 deg");
+    let half = trim + 0.5 * (-20.0 - trim);
+    assert!((cols["aileron_deg"][j] - half).abs() < 1e-9, "half right stick = {half} deg");
+    assert!(trim > 0.1, "the trim holds the torque: {trim}");
 }
 
 #[test]
@@ -859,6 +863,9 @@ fn fdm_packet_carries_the_gear_on_the_runway() {
     assert!((pkt.gear_steer[0] - 1.0).abs() < 1e-6, "{:?}", pkt.gear_steer);
     assert_eq!((pkt.gear_steer[1], pkt.gear_steer[2]), (0.0, 0.0));
     assert!((f64::from(pkt.agl_m) - s.agl_m).abs() < 1e-6 && s.agl_m > 0.2);
+    // the propeller's shaft speed: the piston engine idling on the runway
+    assert_eq!(pkt.rpm[0], s.power.rpm as f32);
+    assert!((1000.0..3000.0).contains(&s.power.rpm), "{}", s.power.rpm);
 }
 
 /// The FGNetFDM stall warning follows alpha through the shipped stall manoeuvre: 0 in the

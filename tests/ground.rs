@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{repo, x2c};
+use common::x2c;
 use nalgebra::Vector3;
 use x2c::package::Package;
 use x2c::session::{Collect, Event, Scripted, Session, StartKind, StartPoint, Stop, start_point};
@@ -18,7 +18,7 @@ use x2c::units::{M_PER_FT, MPS_PER_KT};
 const DT: f64 = 1.0 / 120.0;
 
 fn x2c_package() -> (Package, Aircraft) {
-    let p = Package::load(&repo("aircraft/x2c")).unwrap();
+    let p = common::thesis();
     let a = p.aircraft().unwrap();
     (p, a)
 }

@@ -4,11 +4,11 @@
 mod common;
 
 use common::{repo, x2c};
-use nalgebra::{Complex, DMatrix, DVector, Vector3};
+use nalgebra::{Complex, DMatrix, Vector3};
 use x2c::package::Package;
 use x2c::sim::aircraft::Aircraft;
 use x2c::sim::engine::{Sim, SimConfig};
-use x2c::sim::linear::{LATERAL, LONGITUDINAL, linearize};
+use x2c::sim::linear::{LATERAL, LONGITUDINAL_ENGINE, eigenvectors, linearize};
 use x2c::sim::modes::{Mode, ModeKind, modes};
 use x2c::sim::state::{State, quat_from_euler};
 use x2c::sim::trim::{TrimPoint, TrimTarget, trim};
@@ -82,20 +82,8 @@ fn x2c_modes_at_the_thesis_condition() {
 }
 
 /// The right and left eigenvectors of `a[states]` for eigenvalue `l` (null vectors by SVD).
-fn eigenvectors(a: &DMatrix<f64>, states: &[usize], l: Complex<f64>) -> (DVector<Complex<f64>>, DVector<Complex<f64>>) {
-    let n = states.len();
-    let m = DMatrix::from_fn(n, n, |i, j| {
-        Complex::new(a[(states[i], states[j])], 0.0) - if i == j { l } else { Complex::new(0.0, 0.0) }
-    });
-    let null = |m: DMatrix<Complex<f64>>| {
-        let svd = m.svd(false, true);
-        let k = svd.singular_values.iamin();
-        svd.v_t.unwrap().row(k).adjoint()
-    };
-    (null(m.clone()), null(m.adjoint()))
-}
-
-/// The state with perturbation `dx` on `states` (u, w, q, theta or v, p, r, phi) from trim.
+/// The state with perturbation `dx` on `states` (u, w, q, theta and the engine's, or v, p, r,
+/// phi) from trim.
 fn perturbed(tp: &TrimPoint, states: &[usize], dx: &[f64]) -> State {
     let mut s = tp.state;
     let mut e = s.euler_rad();
@@ -109,6 +97,8 @@ fn perturbed(tp: &TrimPoint, states: &[usize], dx: &[f64]) -> State {
             5 => s.omega_body_rps.z += d,
             6 => e.x += d,
             7 => e.y += d,
+            10 if s.power.shaft_rad_s > 0.0 => s.power.shaft_rad_s += d,
+            10 => s.thrust_n += d,
             _ => unreachable!(),
         }
     }
@@ -126,6 +116,8 @@ fn deviation(s: &State, tp: &TrimPoint, states: &[usize]) -> Vec<f64> {
         .map(|&k| match k {
             0..=2 => v[k] - v0[k],
             3..=5 => w[k - 3] - w0[k - 3],
+            10 if tp.state.power.shaft_rad_s > 0.0 => s.power.shaft_rad_s - tp.state.power.shaft_rad_s,
+            10 => s.thrust_n - tp.state.thrust_n,
             _ => e[k - 6] - e0[k - 6],
         })
         .collect()
@@ -199,8 +191,8 @@ fn nonlinear_response_matches_the_linear_modes() {
     let ms = modes(&lin.a).unwrap();
     let get = |k: ModeKind| *ms.iter().find(|m| m.kind == k).unwrap();
     let cases = [
-        (ModeKind::ShortPeriod, &LONGITUDINAL[..], 0.02, 0.5),
-        (ModeKind::Phugoid, &LONGITUDINAL[..], 0.3, 40.0),
+        (ModeKind::ShortPeriod, &LONGITUDINAL_ENGINE[..], 0.02, 0.5),
+        (ModeKind::Phugoid, &LONGITUDINAL_ENGINE[..], 0.3, 40.0),
         (ModeKind::DutchRoll, &LATERAL[..], 0.05, 3.0),
     ];
     for (kind, states, size, window) in cases {
@@ -220,7 +212,7 @@ fn nonlinear_response_matches_the_linear_modes() {
     let lin = linearize(&ac, &cfg, &tp.state, &tp.controls);
     let sp = *modes(&lin.a).unwrap().iter().find(|m| m.kind == ModeKind::ShortPeriod).unwrap();
     for window in [0.25, 0.5] {
-        let (wn, zeta) = nonlinear_mode(&ac, &cfg, &tp, &lin.a, &sp, (&LONGITUDINAL, 0.02, window));
+        let (wn, zeta) = nonlinear_mode(&ac, &cfg, &tp, &lin.a, &sp, (&LONGITUDINAL_ENGINE, 0.02, window));
         eprintln!(
             "shipped tables, short period over {window} s: nonlinear wn {wn:.3} zeta {zeta:.3}; linear wn {:.3} zeta {:.3}",
             sp.wn_rad_s, sp.zeta
@@ -337,8 +329,8 @@ fn navion_reproduces_nelsons_published_modes() {
 
     // the nonlinear simulation, from trim plus each mode's eigenvector
     let cases = [
-        (ModeKind::ShortPeriod, &LONGITUDINAL[..], 0.05, 1.0, NELSON_SHORT_PERIOD),
-        (ModeKind::Phugoid, &LONGITUDINAL[..], 0.5, 60.0, NELSON_PHUGOID),
+        (ModeKind::ShortPeriod, &LONGITUDINAL_ENGINE[..], 0.05, 1.0, NELSON_SHORT_PERIOD),
+        (ModeKind::Phugoid, &LONGITUDINAL_ENGINE[..], 0.5, 60.0, NELSON_PHUGOID),
         (ModeKind::DutchRoll, &LATERAL[..], 0.1, 4.0, NELSON_DUTCH_ROLL),
     ];
     for (kind, states, size, window, nelson) in cases {

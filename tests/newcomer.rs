@@ -1,6 +1,7 @@
 //! The newcomer's path, end to end: docs/new-aircraft.md followed exactly as written on a copy
 //! of ../shared/tornado/x2c-v6 (files renamed `x2c-` -> `myplane-`): new, import, cd0, check,
-//! trim, a doublet run, plot, fly, a take-off and a landing, a stall. Every `sh` block's commands are run in order in a temporary
+//! trim, a doublet run, plot, fly, a take-off and a landing, a stall, the propeller and `x2c perf`.
+//! Every `sh` block's commands are run in order in a temporary
 //! directory; every line of the `text` block after it (but `...`) must appear in the output.
 //! Then the results are checked for sense.
 

@@ -33,9 +33,12 @@ fn static_thrust_power_and_torque_by_hand() {
     assert!((pt.j - 0.1).abs() < 1e-12);
     let ct = 0.0836 + 0.5 * (0.064 - 0.0836);
     assert!((pt.thrust_n - ct * rho * n * n * d.powi(4)).abs() <= 1e-9 * pt.thrust_n);
-    // past the zero-thrust J it windmills: thrust against the motion; past the table it holds
+    // past the zero-thrust J it windmills: thrust against the motion; past the table it goes on
+    // along the last segment, C_T and C_P falling (here -0.017 per 0.1 of J)
     assert!(p.at(rho, 0.58 * n * d, n).thrust_n < 0.0);
-    assert_eq!(p.at(rho, 0.9 * n * d, n).ct, -0.004);
+    let far = p.at(rho, 0.9 * n * d, n);
+    assert!((far.ct - (-0.004 - 0.3 * 0.068 / 0.4)).abs() < 1e-12, "{}", far.ct);
+    assert!((far.cp - (0.004 - 0.3 * 0.0214 / 0.4)).abs() < 1e-12, "{}", far.cp);
     // at rest the shaft speed floor keeps J and the torque finite
     let still = p.at(rho, 10.0, 0.0);
     assert!(still.thrust_n == 0.0 && still.torque_nm.is_finite() && (still.j - 10.0 / d).abs() < 1e-12);

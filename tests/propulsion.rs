@@ -53,9 +53,10 @@ cell_v = [3.0, 3.5, 3.8, 4.0, 4.2]
 "#;
 const CELL: [(f64, f64); 5] = [(0.0, 3.0), (0.1, 3.5), (0.5, 3.8), (0.9, 4.0), (1.0, 4.2)];
 
-/// The X-2C with `propulsion` for its `[propulsion]`, the made-up propeller table beside it.
+/// The X-2C with `propulsion` for its `[propulsion]` (in place of the thesis's block), the
+/// made-up propeller table beside it.
 fn package(dir: &Path, propulsion: &str) -> PathBuf {
-    let pkg = common::scratch_package(dir);
+    let pkg = common::thesis_package(dir);
     std::fs::write(pkg.join("tables/propeller.csv"), table_csv()).unwrap();
     let p = pkg.join("aircraft.toml");
     let text = std::fs::read_to_string(&p).unwrap();
@@ -212,7 +213,7 @@ fn p_factor_and_slipstream_follow_their_formulas() {
         evaluate(&ac, &cfg.env, &st, &u, 0.0).coefficients.c[4]
     };
     let de = 0.05;
-    let bare = Package::load(&common::scratch_package(&dir.path().join("bare"))).unwrap().aircraft().unwrap();
+    let bare = Package::load(&common::thesis_package(&dir.path().join("bare"))).unwrap().aircraft().unwrap();
     let bare_st = x2c::sim::engine::initial_state(&bare, &cfg.env);
     let cm_bare = |de: f64| {
         let u = Controls { elevator_rad: de, ..Controls::default() };

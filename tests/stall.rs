@@ -314,7 +314,7 @@ fn bad_stall_input_is_refused_with_its_line() {
     // a package's own table must cover the circle
     let text = base.replacen("cl_max = 1.35", "cl_max = 1.35\ntable = \"tables/post_stall.csv\"", 1);
     let errs = load_err(&text, Some("alpha_deg,CL,CD,Cm\n-90,0,1.2,0.3\n90,0,1.2,-0.3\n"));
-    let line = line_of(&text, "table =");
+    let line = line_of(&text, "table = \"tables/post_stall.csv\"");
     assert!(
         errs.iter().any(|e| e.contains("it must cover -180..180 deg") && e.contains(&format!(":{line}:"))),
         "{errs:?}"

@@ -3,7 +3,6 @@
 
 mod common;
 
-use common::repo;
 use x2c::io::read::maneuver::ManeuverFile;
 use x2c::package::Package;
 use x2c::session::{Collect, Scripted, Session, StartKind, StartPoint};
@@ -15,7 +14,7 @@ use x2c::sim::trim::{TrimTarget, trim};
 use x2c::units::{M_PER_FT, MPS_PER_KT};
 
 fn x2c_aircraft() -> (Package, Aircraft) {
-    let p = Package::load(&repo("aircraft/x2c")).unwrap();
+    let p = common::thesis();
     let a = p.aircraft().unwrap();
     (p, a)
 }

@@ -19,7 +19,8 @@ enum Format {
 
 /// Write a JSBSim aircraft: DIR/aircraft/NAME/NAME.xml (aerodynamics as JSBSim functions and
 /// tables, mass balance, metrics, the controls, a thrust force with x2c's lag, or a propeller
-/// with its engine in DIR/engine/NAME-prop.xml and NAME-engine.xml) and a FlightGear
+/// with its engine in DIR/aircraft/NAME/Engines/NAME-prop.xml and NAME-engine.xml, where JSBSim
+/// and FlightGear's JSBSim both look first) and a FlightGear
 /// NAME-set.xml beside it. It says what JSBSim cannot carry (a slipstream, a battery, a piston
 /// engine's power map).
 ///
@@ -60,7 +61,7 @@ pub fn run(a: ExportArgs) -> Result<u8> {
     let fdm = dir.join(format!("{}.xml", ac.name));
     let set = dir.join(format!("{}-set.xml", ac.name));
     let engines: Vec<(PathBuf, String)> =
-        engine_files(&ac).into_iter().map(|(f, text)| (a.out.join("engine").join(f), text)).collect();
+        engine_files(&ac).into_iter().map(|(f, text)| (dir.join("Engines").join(f), text)).collect();
     for p in [&fdm, &set].into_iter().chain(engines.iter().map(|e| &e.0)) {
         super::guard_overwrite(p, a.force)?;
     }
@@ -70,7 +71,7 @@ pub fn run(a: ExportArgs) -> Result<u8> {
     write_file_atomic(&set, &set_xml(&ac, &a.fg_model))?;
     println!("Wrote {} and {}", fdm.display(), set.display());
     if !engines.is_empty() {
-        std::fs::create_dir_all(a.out.join("engine"))?;
+        std::fs::create_dir_all(dir.join("Engines"))?;
     }
     for (path, text) in &engines {
         write_file_atomic(path, text)?;

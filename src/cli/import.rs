@@ -3,7 +3,7 @@
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
-use x2c::package::draft::{DraftOptions, from_draft, parse_use_column};
+use x2c::package::draft::{DraftOptions, airframe_files, from_draft, parse_use_column};
 use x2c::package::validate::derivative_table;
 use x2c::package::write::write_package;
 use x2c::package::{AIRCRAFT_TOML, Package, Severity, validate};
@@ -136,11 +136,16 @@ pub fn run(a: ImportArgs) -> Result<u8> {
             println!("  note: the files have no geo.ref_point; the c.g. is the point Tornado took the moments about")
         }
     }
-    let files = from_draft(
+    let mut files = from_draft(
         &draft,
         base_path.as_deref().zip(base_text.as_deref()),
         &DraftOptions { cd0: a.cd0, use_columns, tool: format!("x2c {}", env!("CARGO_PKG_VERSION")) },
     )?;
+    // an airframe from elsewhere brings the files it names (a propeller table, say)
+    let elsewhere = base_path.as_deref().filter(|p| p.parent().map(std::path::Path::new) != Some(out.as_path()));
+    if let Some((path, text)) = elsewhere.zip(base_text.as_deref()) {
+        files.files.extend(airframe_files(path, text)?);
+    }
     let scaffold = out.join(AIRCRAFT_TOML).exists() && !out.join("tables").exists();
     write_package(&out, &files, a.force || scaffold)?;
     println!("Wrote {}:", out.display());

@@ -10,6 +10,7 @@ mod import;
 mod joystick;
 mod modes;
 mod new;
+mod perf;
 mod plot;
 mod propeller;
 mod run;
@@ -44,6 +45,7 @@ enum Command {
     Trim(trim::TrimArgs),
     Run(run::RunArgs),
     Modes(modes::ModesArgs),
+    Perf(perf::PerfArgs),
     Compare(compare::CompareArgs),
     Plot(plot::PlotArgs),
     Export(export::ExportArgs),
@@ -69,6 +71,7 @@ pub fn run(args: Args) -> Result<u8> {
         Command::Trim(a) => trim::run(a),
         Command::Run(a) => run::run(a),
         Command::Modes(a) => modes::run(a),
+        Command::Perf(a) => perf::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Plot(a) => plot::run(a),
         Command::Export(a) => export::run(a),

@@ -4,9 +4,11 @@ use anyhow::{Result, bail};
 use std::path::PathBuf;
 use x2c::package::write::write_file_atomic;
 
-/// Start a new aircraft: writes aircraft/NAME/ with commented aircraft.toml (mass, thrust,
-/// control limits, CD0, initial conditions) and geometry.toml (for `x2c cd0`) templates, and
-/// the thesis's three manoeuvres. The template numbers are the X-2C-like example's, so every
+/// Start a new aircraft: writes aircraft/NAME/ with commented aircraft.toml (mass, propulsion,
+/// control limits, CD0, initial conditions, landing gear) and geometry.toml (for `x2c cd0`)
+/// templates, and the shipped manoeuvres. --propulsion picks the template: electric (a
+/// propeller, brushless motor and battery, with propeller.csv), piston (a propeller on a piston
+/// engine's power map) or thrust (the thesis's thrust and lag). The template numbers are the X-2C-like example's, so every
 /// step works before you edit them. Refuses to replace existing files without --force.
 ///
 /// Then: run Tornado's sweeps (docs/new-aircraft.md), and
@@ -15,6 +17,7 @@ use x2c::package::write::write_file_atomic;
 ///   x2c check aircraft/NAME
 ///
 /// Example: x2c new myplane
+///          x2c new myplane --propulsion piston
 #[derive(Debug, clap::Args)]
 pub struct NewArgs {
     /// The aircraft's name (letters, digits, - and _).
@@ -22,12 +25,27 @@ pub struct NewArgs {
     /// Parent directory.
     #[arg(long, default_value = "aircraft")]
     dir: PathBuf,
+    /// What drives it: a propeller on a brushless motor and battery, a propeller on a piston
+    /// engine, or the thesis's thrust block (thrust = throttle x maximum, with a lag).
+    #[arg(long, value_enum, default_value_t = PropulsionKind::Electric)]
+    propulsion: PropulsionKind,
     /// Replace existing template files.
     #[arg(long)]
     force: bool,
 }
 
+/// The propulsion templates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum PropulsionKind {
+    Electric,
+    Piston,
+    Thrust,
+}
+
 const AIRCRAFT: &str = include_str!("templates/aircraft.toml");
+const ELECTRIC: &str = include_str!("templates/propulsion-electric.toml");
+const PISTON: &str = include_str!("templates/propulsion-piston.toml");
+const THRUST: &str = include_str!("templates/propulsion-thrust.toml");
 const GEOMETRY: &str = include_str!("templates/geometry.toml");
 const MANEUVERS: [&str; 6] = ["elevator-doublet", "lateral-doublets", "uncommanded", "stall", "takeoff", "landing"];
 
@@ -39,8 +57,21 @@ pub fn run(a: NewArgs) -> Result<u8> {
     let root = a.dir.join(&a.name);
     // the templates name the package's directory as `aircraft/NAME`: the one made here
     let fill = |t: &str| t.replace("aircraft/NAME", &root.display().to_string()).replace("NAME", &a.name);
-    let mut files: Vec<(PathBuf, String)> =
-        vec![(root.join("aircraft.toml"), fill(AIRCRAFT)), (root.join("geometry.toml"), fill(GEOMETRY))];
+    let propulsion = match a.propulsion {
+        PropulsionKind::Electric => ELECTRIC,
+        PropulsionKind::Piston => PISTON,
+        PropulsionKind::Thrust => THRUST,
+    };
+    let mut files: Vec<(PathBuf, String)> = vec![
+        (root.join("aircraft.toml"), fill(&AIRCRAFT.replace("PROPULSION", propulsion))),
+        (root.join("geometry.toml"), fill(GEOMETRY)),
+    ];
+    if a.propulsion != PropulsionKind::Thrust {
+        // the example's propeller: the embedded X-2C's table
+        if let Some(table) = x2c::package::embedded_file("tables/propeller.csv") {
+            files.push((root.join("propeller.csv"), table.to_string()));
+        }
+    }
     for m in MANEUVERS {
         let rel = format!("maneuvers/{m}.toml");
         if let Some(text) = x2c::package::embedded_file(&rel) {

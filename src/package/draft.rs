@@ -116,6 +116,30 @@ fn base_document(base: Option<(&Path, &str)>) -> Result<DocumentMut, PackageErro
     }
 }
 
+/// The files the airframe sections of `base_text` (the `aircraft.toml` at `base_path`) name
+/// beside it, read from its directory: the propeller's table and the thrust table. An import
+/// that takes its airframe from another package writes them into the new one.
+pub fn airframe_files(base_path: &Path, base_text: &str) -> Result<Vec<(PathBuf, String)>, PackageError> {
+    let doc: toml_edit::DocumentMut = base_text.parse().map_err(|e: toml_edit::TomlError| PackageError::Toml {
+        path: base_path.to_path_buf(),
+        line_col: e.span().map(|s| crate::given::line_col(base_text, s.start)),
+        message: e.message().to_string(),
+    })?;
+    let p = doc.get("propulsion");
+    let named = [
+        p.and_then(|p| p.get("propeller")).and_then(|t| t.get("table")).and_then(|v| v.as_str()),
+        p.and_then(|p| p.get("thrust_table")).and_then(|v| v.as_str()),
+    ];
+    let dir = base_path.parent().unwrap_or(Path::new("."));
+    let mut out = Vec::new();
+    for rel in named.into_iter().flatten() {
+        let path = dir.join(rel);
+        let text = std::fs::read_to_string(&path).map_err(|source| PackageError::Io { path: path.clone(), source })?;
+        out.push((PathBuf::from(rel), text));
+    }
+    Ok(out)
+}
+
 /// Builds the package files from a draft, editing `base` (path and text) when given.
 pub fn from_draft(
     d: &tornado::Draft,

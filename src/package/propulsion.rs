@@ -162,7 +162,7 @@ fn electric(f: &mut Findings<'_>, s: &PropulsionSection, at: &Range<usize>) -> O
         }
     };
     let motor = Motor::new(kv?, r?, i0?).map_err(|e| power_error(f, &m_at, e)).ok()?;
-    Some(Engine::Electric(Electric { motor, supply, brake: m.brake.unwrap_or(false) }))
+    Some(Engine::Electric(Electric { motor, supply, regenerative: m.regenerative.unwrap_or(false) }))
 }
 
 fn battery(f: &mut Findings<'_>, b: &Spanned<BatterySection>) -> Option<Battery> {
@@ -229,6 +229,12 @@ fn piston(f: &mut Findings<'_>, s: &PropulsionSection, at: &Range<usize>) -> Opt
     )
     .and_then(|g| g.map(|g| g.positive()).transpose());
     let bsfc = f.ok(bsfc);
+    let fuel = one_of(
+        PS,
+        &[("fuel_capacity_kg", &p.fuel_capacity_kg, 1.0), ("fuel_capacity_lb", &p.fuel_capacity_lb, units::KG_PER_LB)],
+    )
+    .and_then(|g| g.map(|g| g.positive()).transpose());
+    let fuel = f.ok(fuel);
     let (table, factor) = power?;
     let speed: Vec<f64> = p.rpm.get_ref().iter().map(|r| r * 2.0 * std::f64::consts::PI / 60.0).collect();
     let rows: Vec<Vec<f64>> = table.get_ref().iter().map(|r| r.iter().map(|x| x * factor).collect()).collect();
@@ -244,7 +250,7 @@ fn piston(f: &mut Findings<'_>, s: &PropulsionSection, at: &Range<usize>) -> Opt
             return None;
         }
     };
-    Some(Engine::Piston(Piston { power: map, bsfc_kg_per_j: bsfc? }))
+    Some(Engine::Piston(Piston { power: map, bsfc_kg_per_j: bsfc?, fuel_capacity_kg: fuel? }))
 }
 
 fn powerplant(

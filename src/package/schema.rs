@@ -386,9 +386,10 @@ pub struct MotorSection {
     pub resistance_ohm: Spanned<f64>,
     /// No-load current \[A\].
     pub no_load_current_a: Spanned<f64>,
-    /// The ESC shorts the motor at zero throttle (default: it freewheels).
+    /// The ESC regenerates (synchronous rectification; JSBSim's motor): current flows back and
+    /// brakes when the propeller drives the motor (default: it freewheels).
     #[serde(default)]
-    pub brake: Option<bool>,
+    pub regenerative: Option<bool>,
     /// An ideal supply \[V\] in place of a battery.
     #[serde(default)]
     pub supply_v: Num,
@@ -439,6 +440,12 @@ pub struct PistonSection {
     /// Brake-specific fuel consumption \[lb/(hp h)\].
     #[serde(default)]
     pub bsfc_lb_per_hp_h: Num,
+    /// Usable fuel on board \[kg\] (for the endurance and range of `x2c perf`).
+    #[serde(default)]
+    pub fuel_capacity_kg: Num,
+    /// Usable fuel on board \[lb\].
+    #[serde(default)]
+    pub fuel_capacity_lb: Num,
 }
 
 /// Control limits \[deg\] and optional rate limits \[deg/s\].

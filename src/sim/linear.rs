@@ -10,7 +10,7 @@ use super::engine::SimConfig;
 use super::models::evaluate;
 use super::powerplant::PowerState;
 use super::state::{State, euler_rates, quat_from_euler};
-use nalgebra::{Complex, DMatrix, Vector3};
+use nalgebra::{Complex, DMatrix, DVector, Vector3};
 
 /// Number of linear states.
 pub const NX: usize = 11;
@@ -95,6 +95,8 @@ pub fn linearize(ac: &Aircraft, cfg: &SimConfig, state: &State, u: &Controls) ->
 
 /// The longitudinal states `\[u, w, q, theta\]` (indices into the full state).
 pub const LONGITUDINAL: [usize; 4] = [0, 2, 4, 7];
+/// The longitudinal states with the engine's: `\[u, w, q, theta, engine\]`.
+pub const LONGITUDINAL_ENGINE: [usize; 5] = [0, 2, 4, 7, 10];
 /// The lateral-directional states `\[v, p, r, phi\]`.
 pub const LATERAL: [usize; 4] = [1, 3, 5, 6];
 
@@ -103,6 +105,25 @@ pub fn eigenvalues(a: &DMatrix<f64>, states: &[usize]) -> Vec<Complex<f64>> {
     let n = states.len();
     let sub = DMatrix::from_fn(n, n, |i, j| a[(states[i], states[j])]);
     sub.complex_eigenvalues().iter().copied().collect()
+}
+
+/// The right and left eigenvectors of the sub-matrix of `a` on `states` for its eigenvalue `l`
+/// (the null spaces of `A - l I` and its adjoint, by SVD).
+pub fn eigenvectors(
+    a: &DMatrix<f64>,
+    states: &[usize],
+    l: Complex<f64>,
+) -> (DVector<Complex<f64>>, DVector<Complex<f64>>) {
+    let n = states.len();
+    let m = DMatrix::from_fn(n, n, |i, j| {
+        Complex::new(a[(states[i], states[j])], 0.0) - if i == j { l } else { Complex::new(0.0, 0.0) }
+    });
+    let null = |m: DMatrix<Complex<f64>>| {
+        let svd = m.svd(false, true);
+        let k = svd.singular_values.iamin();
+        svd.v_t.map_or_else(|| DVector::zeros(n), |v| v.row(k).adjoint())
+    };
+    (null(m.clone()), null(m.adjoint()))
 }
 
 /// A second-order mode from a complex eigenvalue: natural frequency \[rad/s\], damping ratio and

@@ -11,6 +11,7 @@ pub mod linear;
 pub mod maneuver;
 pub mod models;
 pub mod modes;
+pub mod perf;
 pub mod powerplant;
 pub mod propeller;
 pub mod stall;

@@ -20,7 +20,7 @@
 //!
 //! A mode outside every Level-3 boundary is reported as level 4 (worse than Level 3).
 
-use super::linear::{LATERAL, LONGITUDINAL, eigenvalues};
+use super::linear::{LATERAL, LONGITUDINAL, LONGITUDINAL_ENGINE, eigenvalues, eigenvectors};
 use nalgebra::{Complex, DMatrix};
 use std::fmt;
 
@@ -133,11 +133,39 @@ fn sorted_by_magnitude(mut v: Vec<Complex<f64>>) -> Vec<Complex<f64>> {
     v
 }
 
+/// The longitudinal roots of `a` with the engine state `[u, w, q, theta, engine]`, less the
+/// engine's own: the real root in which the engine state participates most (participation
+/// `|w_e v_e| / |w . v|`, left and right eigenvectors, independent of the states' scales). A
+/// thrust lag that does not depend on the flight state is decoupled, and the other four are the
+/// `[u, w, q, theta]` roots exactly.
+fn longitudinal_roots(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
+    let states = &LONGITUDINAL_ENGINE;
+    if a.nrows() <= states[4] {
+        return eigenvalues(a, &LONGITUDINAL);
+    }
+    let roots = eigenvalues(a, states);
+    let participation = |l: Complex<f64>| {
+        let (v, w) = eigenvectors(a, states, l);
+        let dot = w.dotc(&v).norm();
+        if dot > 0.0 { (w[4].conj() * v[4]).norm() / dot } else { 0.0 }
+    };
+    let engine = roots
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.im.abs() <= 1e-9 * l.norm().max(1.0))
+        .map(|(i, l)| (i, participation(*l)))
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .map(|(i, _)| i);
+    roots.iter().enumerate().filter(|(i, _)| Some(*i) != engine).map(|(_, l)| *l).collect()
+}
+
 /// The five classical modes of the full state matrix `a` (from [`super::linear::linearize`]).
 pub fn modes(a: &DMatrix<f64>) -> Result<Vec<Mode>, ModesError> {
     let mut out = Vec::new();
-    // longitudinal: the two largest roots are the short period, the other two the phugoid
-    let lon = sorted_by_magnitude(eigenvalues(a, &LONGITUDINAL));
+    // longitudinal, with the engine's state (a propeller's shaft couples with the speed): the
+    // engine's own root taken out, the two largest are the short period, the other two the
+    // phugoid
+    let lon = sorted_by_magnitude(longitudinal_roots(a));
     if lon.len() != 4 {
         return Err(ModesError("the longitudinal sub-system does not have four roots".into()));
     }

@@ -13,8 +13,13 @@
 //!   and opposes the rotation whichever way the current flows (at rest it holds up to `I0`), as
 //!   JSBSim 1.3.3's FGBrushLessDCMotor does (measured: its regeneration brakes with `|I| + I0`,
 //!   not the dead band `I + I0` of older sources). Negative current (the
-//!   propeller driving the motor past `d V`) brakes and recharges, as a synchronous ESC does;
-//!   at zero throttle the ESC opens (no current) unless its brake is set. With an ideal supply
+//!   propeller driving the motor past `d V`) flows only through a regenerative ESC (synchronous
+//!   rectification), which then brakes and recharges, and at zero throttle shorts the coil
+//!   (JSBSim's motor); an ESC that is not (diode freewheeling, the default) passes no negative
+//!   current: `I = max(0, ...)`, its knee rounded over [`DIODE_KNEE_A`] as a diode's is
+//!   (`(x + sqrt(x^2 + k^2)) / 2`), so the motor freewheels whenever the propeller drives it
+//!   faster than `d V` allows. Either way the current is smooth in the throttle. With an
+//!   ideal supply
 //!   (`R_b = 0`, constant voltage) this is JSBSim's motor with `maxvolts` = the supply voltage.
 //! - **Battery.** Cells in series, each with a resting voltage against the state of charge
 //!   (linear between points); the charge drawn is a state, `dq/dt = I_battery`;
@@ -45,6 +50,12 @@ use std::fmt;
 
 /// US 1976 sea-level density \[kg/m^3\], for the density ratio of the power derate.
 pub const SEA_LEVEL_DENSITY_KG_M3: f64 = 1.225;
+
+/// The rounding of a freewheeling ESC's knee \[A\]: its current is
+/// `(x + sqrt(x^2 + k^2)) / 2` of the current `x` a regenerative one would pass (0.05 A at the
+/// knee, within 0.1 % of `x` above 1.6 A, below 2 mA when driven by 1.2 A). Without it the trim's
+/// Jacobian would straddle a kink where the motor starts to drive.
+pub const DIODE_KNEE_A: f64 = 0.1;
 
 /// rad/s per rev/min.
 const RAD_S_PER_RPM: f64 = 2.0 * PI / 60.0;
@@ -267,8 +278,9 @@ pub struct Electric {
     pub motor: Motor,
     /// The supply.
     pub supply: Supply,
-    /// The ESC brakes at zero throttle (shorts the motor) instead of letting it freewheel.
-    pub brake: bool,
+    /// The ESC regenerates: current flows back when the back-EMF exceeds `d V` (braking the
+    /// shaft, and at zero throttle shorting the coil), as JSBSim's motor; else it freewheels.
+    pub regenerative: bool,
 }
 
 /// The electric drive at one instant.
@@ -300,10 +312,11 @@ impl Electric {
             }
         };
         let back_emf_v = w_rad_s / RAD_S_PER_RPM / self.motor.kv_rpm_per_v;
-        let motor_current_a = if d == 0.0 && !self.brake {
-            0.0
+        let driven = (d * v_oc - back_emf_v) / (self.motor.resistance_ohm + d * d * r_b);
+        let motor_current_a = if self.regenerative {
+            driven
         } else {
-            (d * v_oc - back_emf_v) / (self.motor.resistance_ohm + d * d * r_b)
+            0.5 * (driven + (driven * driven + DIODE_KNEE_A * DIODE_KNEE_A).sqrt())
         };
         let battery_current_a = d * motor_current_a;
         ElectricPoint {
@@ -396,6 +409,8 @@ pub struct Piston {
     pub power: PowerMap,
     /// Brake-specific fuel consumption \[kg/J\], if given.
     pub bsfc_kg_per_j: Option<f64>,
+    /// Usable fuel on board \[kg\], if given.
+    pub fuel_capacity_kg: Option<f64>,
 }
 
 /// The piston engine at one instant.
@@ -780,7 +795,7 @@ mod tests {
             engine: Engine::Electric(Electric {
                 motor: Motor::new(960.0, 0.117, 0.45).unwrap(),
                 supply: Supply::Ideal { voltage_v: 14.63 },
-                brake: false,
+                regenerative: true,
             }),
             position_m: Vector3::zeros(),
             axis: Vector3::x(),
@@ -811,14 +826,22 @@ mod tests {
     fn battery_current_and_power_balance() {
         let cell = CellCurve::lipo();
         let b = Battery::new(3, 2.2 * 3600.0, 0.05, cell, 1.0).unwrap();
-        let e = Electric { motor: Motor::new(960.0, 0.117, 0.45).unwrap(), supply: Supply::Battery(b), brake: false };
+        let e =
+            Electric { motor: Motor::new(960.0, 0.117, 0.45).unwrap(), supply: Supply::Battery(b), regenerative: true };
         let p = e.at(500.0, 0.6, 1000.0);
         // the ESC conserves power: V_bus I_bat = (d V_bus) I_motor
         assert!((p.battery_v * p.battery_current_a - 0.6 * p.battery_v * p.motor_current_a).abs() < 1e-9);
         // and the motor's voltage balance holds at the sagged bus
         let emf = 500.0 / RAD_S_PER_RPM / 960.0;
         assert!((0.6 * p.battery_v - emf - p.motor_current_a * 0.117).abs() < 1e-9);
-        assert_eq!(e.at(500.0, 0.0, 0.0).motor_current_a, 0.0);
+        // the diode ESC passes no current back: freewheeling at zero throttle and when driven
+        let diode = Electric { regenerative: false, ..e.clone() };
+        assert!(diode.at(500.0, 0.0, 0.0).motor_current_a < 1e-3);
+        assert!(diode.at(1500.0, 0.1, 0.0).motor_current_a < 1e-3);
+        assert!(e.at(1500.0, 0.1, 0.0).motor_current_a < -10.0);
+        // above its knee the diode passes what the regenerative ESC does
+        let (x, y) = (e.at(500.0, 0.6, 1000.0).motor_current_a, diode.at(500.0, 0.6, 1000.0).motor_current_a);
+        assert!(x > 10.0 && (y - x).abs() < 1e-3, "{x} {y}");
     }
 
     #[test]

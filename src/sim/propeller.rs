@@ -5,8 +5,9 @@
 //!   below 0.01 rev/s, as JSBSim);
 //! - thrust `T = C_T(J) rho n^2 D^4`, shaft power `P = C_P(J) rho n^3 D^5`, torque
 //!   `Q = P / (2 pi n)`, the coefficients times their factors against rpm when given;
-//! - the tables interpolate linearly and hold their end values (JSBSim's FGTable), so a table
-//!   that ends with `C_T < 0` (past the zero-thrust J) windmills;
+//! - the tables interpolate linearly, hold their first row (J = 0) and continue along their last
+//!   segment past the last row, so that past the zero-thrust J the propeller windmills (JSBSim's
+//!   FGTable holds both ends: the export adds a far row on that line);
 //! - the induced velocity of momentum theory, `v_i = (-V + sqrt(V |V| + 2 T / (rho A))) / 2`.
 //!
 //! No I/O: the tables come from a package or from `peers::jsbsim::propeller`.
@@ -87,16 +88,22 @@ impl PropellerTable {
         self.j.iter().zip(&self.ct).zip(&self.cp).map(|((j, t), p)| (*j, *t, *p))
     }
 
-    /// (C_T, C_P) at `j`, linear between rows and held at the ends.
+    /// (C_T, C_P) at `j`: linear between rows, held below the first row (J = 0, static, and
+    /// reverse flow), and beyond the last row continued along the last segment's line: past the
+    /// zero-thrust J the propeller windmills, its thrust and then its power negative, where a
+    /// table that stops near zero thrust (as APC's do) would otherwise hold them at zero.
+    /// (JSBSim's tables hold their ends; the export adds a far row on that line.)
     pub fn at(&self, j: f64) -> (f64, f64) {
         let n = self.j.len();
-        if j >= self.j[n - 1] {
-            return (self.ct[n - 1], self.cp[n - 1]);
-        }
         let j = j.max(self.j[0]);
-        let i = self.j.partition_point(|x| *x <= j).clamp(1, n - 1) - 1;
+        let i = if j >= self.j[n - 1] { n - 2 } else { self.j.partition_point(|x| *x <= j).clamp(1, n - 1) - 1 };
         let t = (j - self.j[i]) / (self.j[i + 1] - self.j[i]);
         (self.ct[i] + t * (self.ct[i + 1] - self.ct[i]), self.cp[i] + t * (self.cp[i + 1] - self.cp[i]))
+    }
+
+    /// The last J of the table.
+    pub fn last_j(&self) -> f64 {
+        self.j[self.j.len() - 1]
     }
 
     /// The smallest J at which C_T reaches 0 (linear between rows), if it does.
@@ -124,7 +131,7 @@ impl RpmFactor {
 
     /// The factor at `rpm`.
     pub fn at(&self, rpm: f64) -> f64 {
-        self.table.at(rpm).0
+        self.table.at(rpm.min(self.table.last_j())).0
     }
 }
 
@@ -220,7 +227,9 @@ mod tests {
     fn table_holds_its_ends_and_finds_zero_thrust() {
         let t = PropellerTable::new(&[(0.0, 0.1, 0.05), (0.5, 0.02, 0.03), (1.0, -0.02, 0.01)]).unwrap();
         assert_eq!(t.at(-1.0), (0.1, 0.05));
-        assert_eq!(t.at(2.0), (-0.02, 0.01));
+        // past the end along the last segment: windmilling
+        let (ct, cp) = t.at(2.0);
+        assert!((ct - -0.1).abs() < 1e-15 && (cp - -0.03).abs() < 1e-15, "{ct} {cp}");
         let (ct, cp) = t.at(0.25);
         assert!((ct - 0.06).abs() < 1e-15 && (cp - 0.04).abs() < 1e-15);
         assert!((t.zero_thrust_j().unwrap() - 0.75).abs() < 1e-12);

@@ -62,6 +62,12 @@ pub struct TrimPoint {
 }
 
 impl TrimPoint {
+    /// The flight-path angle \[rad\], positive climbing (from the state's velocity).
+    pub fn gamma_rad(&self) -> f64 {
+        let v_ned = dcm_ned_to_body(&self.state.quat).transpose() * self.state.vel_body_mps;
+        fmath::asin((-v_ned.z / v_ned.norm().max(1e-9)).clamp(-1.0, 1.0))
+    }
+
     /// The largest residual acceleration, linear \[m/s^2\] or angular \[rad/s^2\].
     pub fn max_residual(&self) -> f64 {
         self.accel_residual_mps2.iter().chain(self.omega_dot_residual_rps2.iter()).fold(0.0f64, |m, x| m.max(x.abs()))
@@ -139,7 +145,7 @@ fn point(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget, x: &[f64]) -> (Sta
     (state, controls)
 }
 
-fn residuals(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget, x: &[f64]) -> DVector<f64> {
+fn residuals(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget, throttle: Option<f64>, x: &[f64]) -> DVector<f64> {
     let (s, u) = point(ac, cfg, target, x);
     let e = evaluate(ac, &cfg.env, &s, &u, 0.0);
     let d = e.derivative;
@@ -151,7 +157,12 @@ fn residuals(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget, x: &[f64]) -> 
         e.wrench.force_body_n.y / (ac.mass.mass_kg() * e.gravity_mps2)
     };
     let mut r = d.velocity_and_rates().to_vec();
-    r.extend([climb / speed - fmath::sin(target.gamma_rad), lateral]);
+    // the flight path as given, or (at a given throttle) free, the throttle pinned instead
+    let path = match throttle {
+        None => climb / speed - fmath::sin(target.gamma_rad),
+        Some(t) => x.get(7).copied().unwrap_or(0.0) - t,
+    };
+    r.extend([path, lateral]);
     DVector::from_vec(r)
 }
 
@@ -193,6 +204,27 @@ pub fn stall_margin(ac: &Aircraft, cfg: &SimConfig, tp: &TrimPoint) -> Option<St
 
 /// Finds the trim for `target`.
 pub fn trim(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget) -> Result<TrimPoint, TrimError> {
+    trim_with(ac, cfg, target, None)
+}
+
+/// The steady straight (or turning) flight at `throttle` (0..1) with the flight path free: a
+/// power-off glide at 0, the steepest climb at 1. `target.gamma_rad` is only the first guess;
+/// the flight-path angle found is [`TrimPoint::gamma_rad`].
+pub fn trim_at_throttle(
+    ac: &Aircraft,
+    cfg: &SimConfig,
+    target: &TrimTarget,
+    throttle: f64,
+) -> Result<TrimPoint, TrimError> {
+    trim_with(ac, cfg, target, Some(throttle.clamp(0.0, 1.0)))
+}
+
+fn trim_with(
+    ac: &Aircraft,
+    cfg: &SimConfig,
+    target: &TrimTarget,
+    throttle: Option<f64>,
+) -> Result<TrimPoint, TrimError> {
     let (lo, hi) = bounds(ac);
     let clamp = |x: &mut DVector<f64>| {
         for i in 0..N {
@@ -204,8 +236,10 @@ pub fn trim(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget) -> Result<TrimP
     let alpha0 = 2f64.to_radians().min(ac.alpha_max_rad);
     let mut x = DVector::from_vec(vec![alpha0, 0.0, phi0, alpha0 + target.gamma_rad, 0.0, 0.0, 0.0, 0.3]);
     clamp(&mut x);
-    let f = |x: &DVector<f64>| residuals(ac, cfg, target, x.as_slice());
-    if ac.propulsion.powerplant().is_some() {
+    let f = |x: &DVector<f64>| residuals(ac, cfg, target, throttle, x.as_slice());
+    if let Some(t) = throttle {
+        x[7] = t;
+    } else if ac.propulsion.powerplant().is_some() {
         // a propeller gives no thrust (and no gradient) below the throttle whose shaft speed
         // brings J under the zero-thrust J: start from the throttle of least residual on a scan
         let mut best = f64::INFINITY;
@@ -291,10 +325,10 @@ pub fn trim(ac: &Aircraft, cfg: &SimConfig, target: &TrimTarget) -> Result<TrimP
         (x[i] - b).abs() <= 1e-9 * b.abs().max(1.0)
     };
     let mut failures = Vec::new();
-    if at(7, true) {
+    if throttle.is_none() && at(7, true) {
         failures.push(TrimFailure::ThrottleMax);
     }
-    if at(7, false) {
+    if throttle.is_none() && at(7, false) {
         failures.push(TrimFailure::ThrottleMin);
     }
     if at(0, true) {

@@ -295,3 +295,42 @@ pub fn import_with_shipped_airframe(src: &Path, out: &Path, use_columns: &[&str]
     }
     cmd.output().unwrap()
 }
+
+/// The thesis's propulsion (its turbofan block: 12 lbf, 0.5 s lag) in place of the shipped
+/// X-2C's propeller and piston engine: the `aircraft.toml` text.
+pub fn thesis_toml() -> String {
+    let text = std::fs::read_to_string(repo("aircraft/x2c/aircraft.toml")).unwrap();
+    let (a, b) = (text.find("[propulsion]\n").unwrap(), text.find("[controls]\n").unwrap());
+    let start = text[..a].rfind("\n\n").map_or(a, |i| i + 2);
+    format!("{}[propulsion]\nmax_thrust_lbf = 12.0\nlag_s = 0.5\n\n{}", &text[..start], &text[b..])
+}
+
+/// The shipped X-2C in the thesis's configuration (see [`thesis_package`]): one copy per test
+/// process under cargo's target tmp directory, loaded.
+pub fn thesis() -> x2c::package::Package {
+    static DIR: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    let dir = DIR.get_or_init(|| {
+        let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("thesis-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        thesis_package(&d)
+    });
+    x2c::package::Package::load(dir).unwrap()
+}
+
+/// A copy of the shipped X-2C in the thesis's configuration under `dir` (its path), with its
+/// manoeuvres, the take-off as it was flown with the thesis's thrust
+/// (fixtures/maneuvers/takeoff-thesis.toml: no aileron against a propeller's torque).
+pub fn thesis_package(dir: &Path) -> PathBuf {
+    let pkg = scratch_package(dir);
+    std::fs::write(pkg.join("aircraft.toml"), thesis_toml()).unwrap();
+    for sub in ["maneuvers"] {
+        let to = pkg.join(sub);
+        std::fs::create_dir_all(&to).unwrap();
+        for f in std::fs::read_dir(repo("aircraft/x2c").join(sub)).unwrap() {
+            let f = f.unwrap();
+            std::fs::copy(f.path(), to.join(f.file_name())).unwrap();
+        }
+    }
+    std::fs::copy(repo("fixtures/maneuvers/takeoff-thesis.toml"), pkg.join("maneuvers/takeoff.toml")).unwrap();
+    pkg
+}

@@ -1,6 +1,8 @@
 """JSBSim cross-check of x2c: the exported aircraft flown in JSBSim from x2c's trimmed state
-with x2c's recorded control history, compared with x2c's own run. Two aircraft: the embedded
-x2c (tables from Tornado) and aircraft/navion (slopes only, with Cm_alpha_dot, which JSBSim
+with x2c's recorded control history, compared with x2c's own run. Two aircraft: the shipped
+X-2C in the thesis's configuration (x2c_thesis: tables from Tornado, the thesis's thrust block,
+which JSBSim takes exactly, for the shipped propeller and piston engine, which it cannot) and
+aircraft/navion (slopes only, with Cm_alpha_dot, which JSBSim
 takes from its aero/alphadot-rad_sec).
 
 Usage: crosscheck.py X2C_BINARY WORK_DIR  (tests/jsbsim/run.sh makes the venv and calls it)
@@ -54,7 +56,7 @@ M_PER_FT = 0.3048
 MANEUVERS = ["elevator-doublet", "lateral-doublets"]
 ROOT = Path(__file__).resolve().parents[2]
 # (name, package argument: None for the embedded default; "x2c_cg" is made below)
-AIRCRAFT = [("x2c", None), ("navion", str(ROOT / "aircraft" / "navion")), ("x2c_cg", "x2c_cg")]
+AIRCRAFT = [("x2c_thesis", "x2c_thesis"), ("navion", str(ROOT / "aircraft" / "navion")), ("x2c_cg", "x2c_cg")]
 # the c.g. moved 3 cm aft and 2 cm down from Tornado's reference point, body axes: x2c transfers
 # the moments itself, JSBSim from its AERORP to its CG location
 CG_OFFSET_M = [-0.03, 0.0, 0.02]
@@ -62,7 +64,7 @@ DURATION_S = 30.0
 INTEGRATORS = ["rate/rotational", "rate/translational", "position/rotational", "position/translational"]
 # The electric X-2C-like aircraft (x2c new --propulsion electric's motor and propeller, on an
 # ideal supply: JSBSim's motor has no battery), the APC 18x8E from JSBSim's wheel; throttle steps
-# from trim over 60 s, never to 0 (where JSBSim's motor brakes and x2c's ESC freewheels)
+# from trim over 60 s; the ESC regenerates, as JSBSim's motor does
 ELECTRIC = """[propulsion]
 model = "electric"
 
@@ -79,6 +81,7 @@ rotation = "counterclockwise"
 kv_rpm_per_v = 380.0
 resistance_ohm = 0.05
 no_load_current_a = 1.0
+regenerative = true
 supply_v = 25.2
 """
 THROTTLE_STEPS = """description = "throttle steps from trim"
@@ -111,19 +114,32 @@ def limits(xml_text, name):
     return float(m.group(1)), float(m.group(2))
 
 
+THESIS_PROPULSION = "[propulsion]\nmax_thrust_lbf = 12.0\nlag_s = 0.5\n"
+
+
 def package_copy(work, name, old, new):
-    """A copy of the shipped X-2C named `name`, with the text `old` of its aircraft.toml
-    replaced by `new` (once; it must be there)."""
+    """A copy of the shipped X-2C named `name` in the thesis's configuration (its 12 lbf thrust
+    with a 0.5 s lag for the shipped propeller and piston engine, and the take-off flown with it:
+    fixtures/maneuvers/takeoff-thesis.toml), with the text `old` of its aircraft.toml replaced by
+    `new` (once; it must be there)."""
     import shutil
     dst = work / name
     if dst.exists():
         shutil.rmtree(dst)
     shutil.copytree(ROOT / "aircraft" / "x2c", dst)
+    shutil.copy(ROOT / "fixtures" / "maneuvers" / "takeoff-thesis.toml", dst / "maneuvers" / "takeoff.toml")
     toml = (dst / "aircraft.toml").read_text()
+    a, b = toml.index("[propulsion]\n"), toml.index("[controls]\n")
+    a = toml.rfind("\n\n", 0, a) + 2
+    toml = toml[:a] + THESIS_PROPULSION + "\n" + toml[b:]
     assert old in toml, old
     toml = toml.replace('name = "x2c"', f'name = "{name}"', 1).replace(old, new, 1)
     (dst / "aircraft.toml").write_text(toml)
     return str(dst)
+
+
+def thesis_package(work):
+    return package_copy(work, "x2c_thesis", "[mass]\n", "[mass]\n")
 
 
 # the c.g. moved 3 cm aft and 2 cm down (x2c_cg), JSBSim's brake law (x2c_ground), 3 deg of
@@ -155,6 +171,8 @@ def main():
             continue
         if package == "x2c_cg":
             package = moved_cg_package(work)
+        elif package == "x2c_thesis":
+            package = thesis_package(work)
         failed |= crosscheck(exe, work, name, [] if package is None else [package])
     if not only or "x2c_ground" in only:
         failed |= ground_crosscheck(exe, work, "x2c_ground", anti_skid_package(work))
@@ -163,7 +181,7 @@ def main():
     if not only or "electric" in only:
         failed |= electric_crosscheck(exe, work)
     if not only or "stall" in only:
-        failed |= stall_crosscheck(exe, work, "x2c", [])
+        failed |= stall_crosscheck(exe, work, "x2c_thesis", [thesis_package(work)])
         failed |= stall_crosscheck(exe, work, "x2c_hyst", [hysteresis_package(work)])
     if failed:
         print("JSBSim and x2c disagree beyond the bounds")
@@ -419,7 +437,7 @@ def stall_crosscheck(exe, work, name, package):
 def electric_crosscheck(exe, work):
     """The electric aircraft's throttle steps in both; returns whether a bound failed."""
     name = "x2c_electric"
-    pkg = package_copy(work, name, "[propulsion]\nmax_thrust_lbf = 12.0\nlag_s = 0.5\n", ELECTRIC)
+    pkg = package_copy(work, name, THESIS_PROPULSION, ELECTRIC)
     venv_engine = Path(jsbsim.get_default_root_dir()) / "engine" / "APC_18x8E.xml"
     subprocess.run([exe, "propeller", "--jsbsim", str(venv_engine), "--out", str(Path(pkg) / "tables" / "propeller.csv"), "--force"], check=True, stdout=subprocess.DEVNULL)
     man = work / "throttle-steps.toml"

@@ -265,10 +265,16 @@ const COLORS: [RGBColor; 8] = [
     RGBColor(227, 119, 194),
 ];
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, runs: &[RunData]) -> Result<(), PlotError> {
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    runs: &[RunData],
+    (x_column, x_label): (&str, &str),
+) -> Result<(), PlotError> {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| PlotError(format!("{}: {e}", fig.file));
     root.fill(&WHITE).map_err(err)?;
-    let (t0, t1) = range(runs, &[s("t_s", "t")])?;
+    let x_series = Series { column: Cow::Owned(x_column.to_string()), label: Cow::Borrowed("x"), scale: 1.0 };
+    let (t0, t1) = range(runs, std::slice::from_ref(&x_series))?;
     let (y0, y1) = range(runs, &fig.left.1)?;
     let (r0, r1) = match &fig.right {
         Some((_, series)) => range(runs, series)?,
@@ -283,14 +289,14 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, runs: &
         .build_cartesian_2d(t0..t1, y0..y1)
         .map_err(err)?
         .set_secondary_coord(t0..t1, r0..r1);
-    chart.configure_mesh().x_desc("Time (s)").y_desc(fig.left.0).label_style(("sans-serif", 14)).draw().map_err(err)?;
+    chart.configure_mesh().x_desc(x_label).y_desc(fig.left.0).label_style(("sans-serif", 14)).draw().map_err(err)?;
     if let Some((label, _)) = &fig.right {
         chart.configure_secondary_axes().y_desc(*label).label_style(("sans-serif", 14)).draw().map_err(err)?;
     }
     let multi = runs.len() > 1;
     let mut k = 0;
     for r in runs {
-        let t = r.columns.get("t_s").ok_or_else(|| PlotError(format!("{}: no column `t_s`", r.name)))?;
+        let t = r.columns.get(x_column).ok_or_else(|| PlotError(format!("{}: no column `{x_column}`", r.name)))?;
         for (right, series) in std::iter::once((false, &fig.left.1)).chain(fig.right.iter().map(|(_, s)| (true, s))) {
             for s in series {
                 let col = r
@@ -299,7 +305,13 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure, runs: &
                     .ok_or_else(|| PlotError(format!("{}: no column `{}`", r.name, s.column)))?;
                 let color = COLORS[k % COLORS.len()];
                 k += 1;
-                let pts: Vec<(f64, f64)> = t.iter().zip(col).map(|(a, b)| (*a, b * s.scale)).collect();
+                // a value that is not there (NaN: a speed that did not trim) is left out
+                let pts: Vec<(f64, f64)> = t
+                    .iter()
+                    .zip(col)
+                    .map(|(a, b)| (*a, b * s.scale))
+                    .filter(|(a, b)| a.is_finite() && b.is_finite())
+                    .collect();
                 let label = if multi { format!("{}: {}", r.name, s.label) } else { s.label.to_string() };
                 let style = ShapeStyle { color: color.to_rgba(), filled: false, stroke_width: 2 };
                 let legend = move |(x, y): (i32, i32)| PathElement::new(vec![(x, y), (x + 20, y)], style);
@@ -367,9 +379,21 @@ pub fn render(
     format: Format,
     size: (u32, u32),
 ) -> Result<PathBuf, PlotError> {
+    render_against(fig, runs, dir, format, size, ("t_s", "Time (s)"))
+}
+
+/// [`render`] against the column `x` (its name and axis label) instead of time.
+pub fn render_against(
+    fig: &Figure,
+    runs: &[RunData],
+    dir: &Path,
+    format: Format,
+    size: (u32, u32),
+    x: (&str, &str),
+) -> Result<PathBuf, PlotError> {
     let ext = if format == Format::Png { "png" } else { "svg" };
     let out = dir.join(format!("{}.{ext}", fig.file));
-    write_atomic(&out, format, size, |root| draw(root, fig, runs), |root| draw(root, fig, runs))?;
+    write_atomic(&out, format, size, |root| draw(root, fig, runs, x), |root| draw(root, fig, runs, x))?;
     Ok(out)
 }
 

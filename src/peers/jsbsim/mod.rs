@@ -577,8 +577,8 @@ fn ground_reactions(ac: &Aircraft, cg: &[f64; 3], weight_lbf: f64) -> String {
     x
 }
 
-/// The `<propulsion>` of a propeller: one engine (`engine/NAME-engine.xml`) turning one
-/// thruster (`engine/NAME-prop.xml`, [`engine_files`]) at the disc, `cg` the c.g. in the
+/// The `<propulsion>` of a propeller: one engine (`Engines/NAME-engine.xml` in the aircraft's
+/// directory) turning one thruster (`Engines/NAME-prop.xml`, [`engine_files`]) at the disc, `cg` the c.g. in the
 /// structural frame \[ft\].
 fn propulsion_xml(name: &str, p: &Powerplant, cg: &[f64; 3]) -> String {
     let inch = |m: f64| m / crate::units::M_PER_IN;
@@ -611,13 +611,14 @@ fn propulsion_xml(name: &str, p: &Powerplant, cg: &[f64; 3]) -> String {
     x
 }
 
-/// The file name (without `.xml`) of the aircraft's engine or propeller in JSBSim's `engine/`.
+/// The file name (without `.xml`) of the aircraft's engine or propeller in its `Engines/`.
 pub fn engine_file_stem(name: &str, part: &str) -> String {
     format!("{name}-{part}")
 }
 
-/// The engine and propeller files of a propeller aircraft, for the JSBSim root's `engine/`
-/// directory: (file name, text). None for the `thrust` model.
+/// The engine and propeller files of a propeller aircraft, for the aircraft directory's
+/// `Engines/` (where JSBSim looks first, and FlightGear's JSBSim too): (file name, text). None
+/// for the `thrust` model.
 ///
 /// - The propeller: diameter, blades, the rotor's whole polar inertia (JSBSim has only the
 ///   propeller's: the motor's or crankshaft's is added to it), `C_THRUST` and `C_POWER`
@@ -644,9 +645,15 @@ pub fn engine_files(ac: &Aircraft) -> Vec<(String, String)> {
         writeln!(prop, "  <diameter unit=\"IN\">{:.17e}</diameter>", p.propeller.diameter_m / crate::units::M_PER_IN);
     let _ = writeln!(prop, "  <numblades>{}</numblades>", p.propeller.blades);
     let _ = writeln!(prop, "  <constspeed>0</constspeed>");
+    // x2c continues the table past its last row along the last segment (windmilling); JSBSim
+    // holds its ends, so a far row on that line carries it
+    let table = &p.propeller.table;
+    let j0 = table.rows().next().map_or(0.0, |r| r.0);
+    let far = table.last_j() + EXTEND * (table.last_j() - j0);
+    let (ct_far, cp_far) = table.at(far);
     for (name, col) in [("C_THRUST", 1), ("C_POWER", 2)] {
         let _ = writeln!(prop, "  <table name=\"{name}\" type=\"internal\">\n    <tableData>");
-        for (j, ct, cp) in p.propeller.table.rows() {
+        for (j, ct, cp) in table.rows().chain(std::iter::once((far, ct_far, cp_far))) {
             let _ = writeln!(prop, "      {j:.17e} {:.17e}", if col == 1 { ct } else { cp });
         }
         let _ = writeln!(prop, "    </tableData>\n  </table>");
@@ -693,8 +700,10 @@ pub fn export_caveats(ac: &Aircraft) -> Vec<String> {
         Engine::Electric(e) if matches!(e.supply, crate::sim::powerplant::Supply::Battery(_)) => v.push(
             "JSBSim's motor has no battery: it runs on a constant supply at the battery's full open-circuit voltage".into(),
         ),
-        Engine::Electric(e) if !e.brake => v.push(
-            "JSBSim's motor brakes at zero throttle (it shorts the coil), where this ESC lets it freewheel".into(),
+        Engine::Electric(e) if !e.regenerative => v.push(
+            "JSBSim's motor regenerates (it brakes when the propeller drives it, and shorts the coil at zero throttle), \
+             where this ESC freewheels: set [propulsion.motor] regenerative = true to match it"
+                .into(),
         ),
         Engine::Electric(_) => {}
         Engine::Piston(_) => v.push(
