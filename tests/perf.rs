@@ -46,8 +46,14 @@ fn perf_matches_the_trims_of_the_embedded_x2c() {
         .filter_map(|r| r.level.as_ref().ok().map(|l| l.power.fuel_flow_kg_s))
         .fold(f64::INFINITY, f64::min);
     assert!((t_end - 0.5 / least).abs() < 1e-9 * t_end && v_end < v_max, "{t_end} s at {v_end}");
-    let (_, range) = p.range.clone().unwrap();
-    assert!(range > t_end * speeds[0] * 0.99);
+    // the best range: the fuel over the flow per metre, best over the level rows
+    let (v_range, range) = p.range.clone().unwrap();
+    let want = p
+        .rows
+        .iter()
+        .filter_map(|r| r.level.as_ref().ok().map(|l| 0.5 / l.power.fuel_flow_kg_s * r.tas_mps))
+        .fold(0.0, f64::max);
+    assert!((range - want).abs() < 1e-9 * want && v_range > v_end, "{range} m at {v_range}");
 }
 
 #[test]

@@ -143,7 +143,8 @@ fn battery_charge_and_energy_balance_over_a_minute() {
     let terminal = trapezoid(&|k| v[k] * i[k]);
     let loss = trapezoid(&|k| i[k] * i[k] * 0.02);
     let open = trapezoid(&|k| v_oc(soc[k]) * i[k]);
-    assert!(((terminal + loss - open) / open).abs() < 5e-3, "{terminal} + {loss} vs {open}");
+    // the issue asks 0.5 %; each sample balances exactly, so the sums do to rounding
+    assert!(((terminal + loss - open) / open).abs() < 1e-9, "{terminal} + {loss} vs {open}");
     // the loss is there to balance: without it the sum is off by more than the bound
     assert!(loss / open > 5e-3, "{loss} of {open}");
 }
@@ -293,8 +294,44 @@ fn piston_engine_derates_with_density_and_burns_fuel() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let c = common::read_columns(&csv);
     let used = c["fuel_used_kg"].last().copied().unwrap();
+    let t = &c["t_s"];
     let flow: f64 =
-        (1..c["t_s"].len()).map(|k| 0.5 * (c["fuel_flow_kg_s"][k] + c["fuel_flow_kg_s"][k - 1]) / 120.0).sum();
+        (1..t.len()).map(|k| 0.5 * (c["fuel_flow_kg_s"][k] + c["fuel_flow_kg_s"][k - 1]) * (t[k] - t[k - 1])).sum();
     assert!(used > 0.0 && ((used - flow) / used).abs() < 1e-5, "{used} {flow}");
     assert!(c["rpm"].iter().all(|r| *r > 1000.0));
+}
+
+/// An import that takes its airframe from another package brings the propeller table it names,
+/// and refuses a table outside that package.
+#[test]
+fn import_brings_the_airframes_propeller_table_and_refuses_one_outside() {
+    let dir = tempfile::tempdir().unwrap();
+    let src = electric(&dir.path().join("src"), false);
+    let out = dir.path().join("new");
+    let o = common::x2c()
+        .arg("import")
+        .arg(common::repo("fixtures/tornado/x2c-v7"))
+        .arg("--out")
+        .arg(&out)
+        .arg("--airframe")
+        .arg(src.join("aircraft.toml"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read_to_string(out.join("tables/propeller.csv")).unwrap(), table_csv());
+    let p = src.join("aircraft.toml");
+    let text = std::fs::read_to_string(&p).unwrap();
+    std::fs::write(&p, text.replace("table = \"tables/propeller.csv\"", "table = \"../propeller.csv\"")).unwrap();
+    let o = common::x2c()
+        .arg("import")
+        .arg(common::repo("fixtures/tornado/x2c-v7"))
+        .arg("--out")
+        .arg(dir.path().join("other"))
+        .arg("--airframe")
+        .arg(&p)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("../propeller.csv") && e.contains("not inside the package"), "{e}");
 }

@@ -98,7 +98,7 @@ pub fn run(a: PerfArgs) -> Result<u8> {
     let cfg = SimConfig { env: a.env.environment(&ac)?, ..SimConfig::default() };
     let h = a.alt_ft.map_or(ac.initial.altitude_m, |f| f * M_PER_FT);
     if !(-1000.0..=20_000.0).contains(&h) {
-        bail!("--alt-ft {}: outside -3,000 to 65,000 ft", h / M_PER_FT);
+        bail!("--alt-ft {}: outside -3,280 to 65,610 ft (-1 to 20 km)", h / M_PER_FT);
     }
     for p in a.csv.iter() {
         super::guard_overwrite(p, a.force)?;

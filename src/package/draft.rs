@@ -133,6 +133,17 @@ pub fn airframe_files(base_path: &Path, base_text: &str) -> Result<Vec<(PathBuf,
     let dir = base_path.parent().unwrap_or(Path::new("."));
     let mut out = Vec::new();
     for rel in named.into_iter().flatten() {
+        // a file of the package, inside it: the import writes it at the same place in the new one
+        let inside = Path::new(rel).components().all(|c| matches!(c, std::path::Component::Normal(_)));
+        if !inside {
+            return Err(PackageError::Toml {
+                path: base_path.to_path_buf(),
+                line_col: None,
+                message: format!(
+                    "the table `{rel}` is not inside the package: name it relative to aircraft.toml, without `..`"
+                ),
+            });
+        }
         let path = dir.join(rel);
         let text = std::fs::read_to_string(&path).map_err(|source| PackageError::Io { path: path.clone(), source })?;
         out.push((PathBuf::from(rel), text));

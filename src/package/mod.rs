@@ -269,7 +269,7 @@ pub fn parse_propeller_table(path: &Path, text: &str) -> Result<PropellerTable, 
     }
     let j = csv.increasing(0).map_err(|e| at(e.line, format!("{e}: sort the rows by J, each J once")))?;
     if let Some(r) = j.iter().position(|x| *x < 0.0) {
-        return Err(at(Some(csv.line(r)), format!("J = {} is negative: the table starts at J = 0 (static)", j[r])));
+        return Err(at(Some(csv.line(r)), format!("J = {} is negative: J runs from 0 (static) up", j[r])));
     }
     let (ct, cp) = (csv.column(1).map_err(bad)?, csv.column(2).map_err(bad)?);
     let rows: Vec<(f64, f64, f64)> = (0..j.len()).map(|r| (j[r], ct[r], cp[r])).collect();

@@ -172,7 +172,7 @@ fn battery(f: &mut Findings<'_>, b: &Spanned<BatterySection>) -> Option<Battery>
     let cells = match *b.cells.get_ref() {
         n @ 1..=1000 => Some(n as u32),
         n => {
-            f.error("value", Some(&b.cells.span()), format!("[{BS}] cells = {n}: must be 1 or more (in series)"));
+            f.error("value", Some(&b.cells.span()), format!("[{BS}] cells = {n}: must be 1 to 1000 (in series)"));
             None
         }
     };

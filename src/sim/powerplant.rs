@@ -53,7 +53,7 @@ pub const SEA_LEVEL_DENSITY_KG_M3: f64 = 1.225;
 
 /// The rounding of a freewheeling ESC's knee \[A\]: its current is
 /// `(x + sqrt(x^2 + k^2)) / 2` of the current `x` a regenerative one would pass (0.05 A at the
-/// knee, within 0.1 % of `x` above 1.6 A, below 2 mA when driven by 1.2 A). Without it the trim's
+/// knee, within 0.1 % of `x` above 1.6 A, 2.1 mA when driven by 1.2 A). Without it the trim's
 /// Jacobian would straddle a kink where the motor starts to drive.
 pub const DIODE_KNEE_A: f64 = 0.1;
 
@@ -255,7 +255,8 @@ impl Battery {
 
     /// Open-circuit voltage of the pack \[V\] at `soc`.
     pub fn open_circuit_v(&self, soc: f64) -> f64 {
-        f64::from(self.cells) * self.cell.volts(soc)
+        // empty, the pack is cut off (as a BMS or the ESC's low-voltage cut-off would)
+        if soc <= 0.0 { 0.0 } else { f64::from(self.cells) * self.cell.volts(soc) }
     }
 }
 
@@ -436,8 +437,9 @@ impl Piston {
         // friction and pumping (negative table power) do not scale with the charge density
         let power_w = if p_sl > 0.0 { p_sl * Self::derate(rho_kg_m3 / SEA_LEVEL_DENSITY_KG_M3) } else { p_sl };
         let torque_nm = power_w / w_rad_s.max(self.power.speed_rad_s[0]);
-        let fuel_flow_kg_s = self.bsfc_kg_per_j.map_or(0.0, |b| b * power_w.max(0.0));
-        PistonPoint { power_w: torque_nm * w_rad_s.max(0.0), torque_nm, fuel_flow_kg_s }
+        let shaft_w = torque_nm * w_rad_s.max(0.0);
+        let fuel_flow_kg_s = self.bsfc_kg_per_j.map_or(0.0, |b| b * shaft_w.max(0.0));
+        PistonPoint { power_w: shaft_w, torque_nm, fuel_flow_kg_s }
     }
 }
 
@@ -720,7 +722,15 @@ impl Powerplant {
     /// cannot turn the propeller there.
     pub fn steady_speed_rad_s(&self, throttle: f64, rho_kg_m3: f64, v_axial_mps: f64, charge_c: f64) -> f64 {
         let f = |w: f64| self.net_torque_nm(w, throttle, rho_kg_m3, v_axial_mps, charge_c);
-        let hi = self.engine.speed_bound_rad_s();
+        // from a bound above any driven speed, doubled while the shaft would still speed up
+        // there (a propeller windmilling in a fast dive can drive it past the engine's speeds)
+        let mut hi = self.engine.speed_bound_rad_s();
+        for _ in 0..12 {
+            if f(hi) <= 0.0 {
+                break;
+            }
+            hi *= 2.0;
+        }
         // scan down from the bound for the first speed where the net torque turns positive
         const SCAN: usize = 400;
         let mut upper = hi;
@@ -768,6 +778,15 @@ impl Powerplant {
     /// Checks that the engine turns the propeller at full throttle at sea level at rest, and
     /// says how fast.
     pub fn check_turns(&self) -> Result<f64, PowerplantError> {
+        if let Engine::Electric(e) = &self.engine {
+            if e.full_voltage_v() <= 0.0 {
+                return Err(PowerplantError::CannotTurn(
+                    "the battery starts with no voltage (its initial state of charge, or its cell curve there, is \
+                     0): charge it (initial_soc) or give its cell curve"
+                        .into(),
+                ));
+            }
+        }
         let w = self.steady_speed_rad_s(1.0, SEA_LEVEL_DENSITY_KG_M3, 0.0, 0.0);
         if w < 2.0 * PI * 1.0 {
             let at = self.propeller.at(SEA_LEVEL_DENSITY_KG_M3, 0.0, 10.0);

@@ -195,6 +195,8 @@ impl Propeller {
     }
 
     /// Thrust, power and torque at density `rho_kg_m3`, axial airspeed `v_mps`, `n_rps` rev/s.
+    /// The coefficients scale with `n^2`, so a stopped propeller gives no drag (as JSBSim's):
+    /// a locked disc's drag is not modelled.
     pub fn at(&self, rho_kg_m3: f64, v_mps: f64, n_rps: f64) -> PropellerPoint {
         let j = self.advance_ratio(v_mps, n_rps);
         let (ct, cp) = self.table.at(j);
