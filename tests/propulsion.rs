@@ -145,7 +145,8 @@ fn battery_charge_and_energy_balance_over_a_minute() {
     let open = trapezoid(&|k| v_oc(soc[k]) * i[k]);
     // the issue asks 0.5 %; each sample balances exactly, so the sums do to rounding
     assert!(((terminal + loss - open) / open).abs() < 1e-9, "{terminal} + {loss} vs {open}");
-    // the loss is there to balance: without it the sum is off by more than the bound
+    // the loss is a real share of the energy (the sag is in the record), so the balance above
+    // would fail without it
     assert!(loss / open > 5e-3, "{loss} of {open}");
 }
 

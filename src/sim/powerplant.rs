@@ -43,6 +43,7 @@
 //!   rudder) are scaled by `q_eff / q`. The rest of the tail's contribution (stability,
 //!   damping) is in the tables as a whole and is not scaled.
 
+use super::aircraft::interp_clamped;
 use super::propeller::{N_FLOOR_RPS, Propeller};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -201,8 +202,7 @@ impl CellCurve {
 
     /// Resting voltage \[V\] at `soc` (held at the ends).
     pub fn volts(&self, soc: f64) -> f64 {
-        let (i, t) = locate(&self.soc, soc);
-        self.volts[i] + t * (self.volts[i + 1] - self.volts[i])
+        interp_clamped(&self.soc, &self.volts, soc)
     }
 
     /// The points (state of charge, volts).
