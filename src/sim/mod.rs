@@ -14,6 +14,7 @@ pub mod modes;
 pub mod perf;
 pub mod powerplant;
 pub mod propeller;
+pub mod servos;
 pub mod stall;
 pub mod state;
 pub mod trim;
