@@ -18,6 +18,7 @@
 pub mod batch;
 pub mod realtime;
 pub mod replay;
+pub mod sitl;
 pub mod start;
 
 use crate::pilot::{Key, Notice, OnLoss, Pilot};

@@ -1,0 +1,196 @@
+//! x2c as the physics of an autopilot in the loop: ArduPilot SITL's JSON back-end. SITL sends a
+//! servo packet per frame and waits for the state; each packet steps the flight once, by
+//! 1/frame_rate, in lockstep, and is answered with one JSON line. This is the same `Session` as
+//! `run` and `fly`: only who decides when to step differs.
+//!
+//! The handler is pure (bytes in, a reply line out); the socket is the caller's.
+
+use super::{Driver, Session, Sink, StartPoint, Stop};
+use crate::peers::ardupilot::{Battery, Imu, Lockstep, PacketError, Reply, ServoPacket, lockstep, parse};
+use crate::pilot::Notice;
+use crate::sim::aircraft::{Aircraft, Controls};
+use crate::sim::engine::{Sim, SimConfig};
+use crate::sim::servos::ServoMap;
+use crate::sim::state::dcm_ned_to_body;
+use std::cell::Cell;
+use std::rc::Rc;
+
+/// The controls the autopilot commanded last, shared with the session's driver.
+#[derive(Debug, Clone)]
+struct Commanded {
+    controls: Rc<Cell<Controls>>,
+}
+
+impl Driver for Commanded {
+    fn describe(&self) -> String {
+        "ArduPilot SITL".into()
+    }
+    fn command(&mut self, _sim: &Sim<'_>) -> (Controls, Option<Notice>) {
+        (self.controls.get(), None)
+    }
+    fn reset(&mut self, base: Controls) {
+        self.controls.set(base);
+    }
+}
+
+/// What one datagram did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Handled {
+    /// The reply line to send back (None: nothing to send).
+    pub reply: Option<String>,
+    /// A warning to show once (a bad packet, a restart, a change of frame rate).
+    pub warning: Option<String>,
+    /// The flight stopped (a crash or a divergence) at this step; it restarts from the start at
+    /// the next packet.
+    pub stopped: Option<Stop>,
+}
+
+/// ArduPilot SITL's physics back-end over one flight.
+pub struct ArduPilot<'a> {
+    aircraft: &'a Aircraft,
+    config: SimConfig,
+    start: StartPoint,
+    servos: ServoMap,
+    commanded: Rc<Cell<Controls>>,
+    session: Option<Session<'a>>,
+    frame_rate_hz: u16,
+    last_frame: Option<u32>,
+    last_reply: Option<String>,
+    warned: Vec<String>,
+    crashed: bool,
+}
+
+impl<'a> ArduPilot<'a> {
+    /// A back-end that flies `aircraft` from `start` with `config` (its dt is replaced by
+    /// 1/frame_rate of the packets), the servos mapped by `servos`.
+    pub fn new(aircraft: &'a Aircraft, config: SimConfig, start: StartPoint, servos: ServoMap) -> ArduPilot<'a> {
+        ArduPilot {
+            aircraft,
+            config,
+            commanded: Rc::new(Cell::new(start.controls)),
+            start,
+            servos,
+            session: None,
+            frame_rate_hz: 0,
+            last_frame: None,
+            last_reply: None,
+            warned: Vec::new(),
+            crashed: false,
+        }
+    }
+
+    /// The flight, once the first packet has started it.
+    pub fn session(&self) -> Option<&Session<'a>> {
+        self.session.as_ref()
+    }
+
+    fn warn_once(&mut self, what: String) -> Option<String> {
+        let key: String = what.chars().take(40).collect();
+        if self.warned.contains(&key) {
+            return None;
+        }
+        self.warned.push(key);
+        Some(what)
+    }
+
+    fn restart(&mut self, frame_rate_hz: u16) {
+        let mut cfg = self.config;
+        cfg.dt_s = 1.0 / f64::from(frame_rate_hz);
+        self.commanded.set(self.start.controls);
+        let driver = Commanded { controls: self.commanded.clone() };
+        self.session = Some(Session::new(self.aircraft, cfg, self.start.clone(), Box::new(driver)));
+        self.frame_rate_hz = frame_rate_hz;
+        self.crashed = false;
+    }
+
+    /// Handles one datagram from SITL; `sinks` hear the samples and events of the flight.
+    pub fn handle(&mut self, datagram: &[u8], sinks: &mut dyn Sink) -> Handled {
+        let mut out = Handled { reply: None, warning: None, stopped: None };
+        let p: ServoPacket = match parse(datagram) {
+            Ok(p) => p,
+            Err(e) => {
+                let kind = match e {
+                    PacketError::Short { .. } => "short",
+                    PacketError::Magic { .. } => "magic",
+                    PacketError::Length { .. } => "length",
+                    PacketError::FrameRate => "rate",
+                };
+                out.warning = self.warn_once(format!("ignored a datagram ({kind}): {e}"));
+                return out;
+            }
+        };
+        let decision = lockstep(self.last_frame, p.frame_count);
+        if decision == Lockstep::Resend {
+            out.reply = self.last_reply.clone();
+            return out;
+        }
+        if self.session.is_none()
+            || decision == Lockstep::Reset
+            || p.frame_rate_hz != self.frame_rate_hz
+            || self.crashed
+        {
+            if self.session.is_some() {
+                out.warning = Some(match decision {
+                    Lockstep::Reset => format!("SITL restarted (frame {}): the flight starts again", p.frame_count),
+                    _ if self.crashed => "the flight starts again after the stop".into(),
+                    _ => format!(
+                        "frame rate {} Hz (was {}): the flight starts again",
+                        p.frame_rate_hz, self.frame_rate_hz
+                    ),
+                });
+            }
+            self.restart(p.frame_rate_hz);
+        } else if decision == Lockstep::Skipped {
+            out.warning = self.warn_once(format!(
+                "frames skipped ({} after {}): SITL lost replies; stepping on",
+                p.frame_count,
+                self.last_frame.unwrap_or(0)
+            ));
+        }
+        let limits = self.aircraft.controls;
+        let pwm = &p.pwm_us[..p.channels];
+        if pwm.iter().any(|&w| w != 0 && !(800..=2200).contains(&w)) {
+            out.warning =
+                out.warning.or(self.warn_once("a pulse outside 800..2200 us: clamped to the servo's range".into()));
+        }
+        self.commanded.set(self.servos.controls(pwm, &limits, &self.commanded.get()));
+        let Some(session) = self.session.as_mut() else { return out };
+        if let Err(stop) = session.step(sinks, true) {
+            out.warning = Some(format!("{stop}"));
+            out.stopped = Some(stop);
+            self.crashed = true;
+        }
+        let reply = reply_of(session, self.aircraft);
+        match reply.to_line() {
+            Ok(line) => {
+                self.last_reply = Some(line.clone());
+                self.last_frame = Some(p.frame_count);
+                out.reply = Some(line);
+            }
+            Err(e) => out.warning = Some(format!("no reply: {e}")),
+        }
+        out
+    }
+}
+
+/// The JSON reply of the flight's present instant.
+pub fn reply_of(session: &Session<'_>, ac: &Aircraft) -> Reply {
+    let s = session.sample();
+    let c = dcm_ned_to_body(&s.state.quat);
+    let v_ned = c.transpose() * s.state.vel_body_mps;
+    let q = s.state.quat;
+    Reply {
+        timestamp: s.t_s,
+        imu: Imu {
+            gyro: [s.state.omega_body_rps.x, s.state.omega_body_rps.y, s.state.omega_body_rps.z],
+            accel_body: [s.specific_force_mps2.x, s.specific_force_mps2.y, s.specific_force_mps2.z],
+        },
+        position: [s.state.pos_ned_m.x, s.state.pos_ned_m.y, s.state.pos_ned_m.z],
+        velocity: [v_ned.x, v_ned.y, v_ned.z],
+        quaternion: [q[0], q[1], q[2], q[3]],
+        airspeed: s.air.tas_mps,
+        rng_1: (!ac.ground.contacts.is_empty()).then_some(s.agl_m),
+        battery: (s.power.battery_v > 0.0)
+            .then_some(Battery { voltage: s.power.battery_v, current: s.power.current_a }),
+    }
+}

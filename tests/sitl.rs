@@ -1,0 +1,125 @@
+//! ArduPilot SITL's JSON back-end (issue 17, in progress): a client written from ArduPilot's
+//! documented packet format (`<HHI16H`, magic 18458, little-endian) drives the handler.
+
+use x2c::peers::ardupilot::{ServoPacket, encode};
+use x2c::session::sitl::ArduPilot;
+use x2c::session::{NoSink, Scripted, Session, StartKind, start_point};
+use x2c::sim::engine::SimConfig;
+use x2c::sim::maneuver::Maneuver;
+use x2c::sim::servos::ServoMap;
+
+/// SITL's servo packet: 16 channels, ArduPlane's first four (aileron, elevator, throttle,
+/// rudder).
+fn packet(frame: u32, rate: u16, pwm4: [u16; 4]) -> Vec<u8> {
+    let mut pwm_us = [0u16; 32];
+    pwm_us[..4].copy_from_slice(&pwm4);
+    encode(&ServoPacket { frame_rate_hz: rate, frame_count: frame, pwm_us, channels: 16 })
+}
+
+fn json(line: &str) -> serde_json::Value {
+    assert!(line.starts_with('\n') && line.ends_with('\n'), "{line:?}");
+    serde_json::from_str(line.trim()).unwrap()
+}
+
+#[test]
+fn replies_step_in_lockstep_with_the_required_keys() {
+    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
+    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
+    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let mut ap = ArduPilot::new(&ac, cfg, start.clone(), ServoMap::ardupilot_default());
+    let rate = 400u16;
+    let mut first = None;
+    for k in 0..50u32 {
+        let h = ap.handle(&packet(k, rate, [1500, 1500, 1500, 1500]), &mut NoSink);
+        let line = h.reply.expect("a reply per packet");
+        let v = json(&line);
+        for key in ["timestamp", "imu", "position", "velocity", "quaternion", "airspeed"] {
+            assert!(v.get(key).is_some(), "no `{key}` in {line}");
+        }
+        assert_eq!(v["imu"]["gyro"].as_array().unwrap().len(), 3);
+        assert_eq!(v["imu"]["accel_body"].as_array().unwrap().len(), 3);
+        // exactly 1/frame_rate per packet (the text: serde_json's default parser is not
+        // correctly rounded)
+        let t = f64::from(k + 1) * (1.0 / f64::from(rate));
+        assert!(line.starts_with(&format!("\n{{\"timestamp\":{t:?},")), "{line}");
+        if k == 0 {
+            first = Some(line.clone());
+        }
+    }
+    // the same frame again: the same reply, no step
+    let again = ap.handle(&packet(49, rate, [1500; 4]), &mut NoSink).reply.unwrap();
+    assert!(again.starts_with(&format!("\n{{\"timestamp\":{:?},", 50.0 * (1.0 / f64::from(rate)))), "{again}");
+    // a restarted SITL (frame 0): the flight starts again, the first reply byte for byte
+    let h = ap.handle(&packet(0, rate, [1500; 4]), &mut NoSink);
+    assert!(h.warning.unwrap().contains("restarted"));
+    assert_eq!(h.reply, first);
+}
+
+#[test]
+fn level_trim_reads_the_specific_force_of_gravity() {
+    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
+    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
+    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let mut ap = ArduPilot::new(&ac, cfg, start.clone(), ServoMap::default());
+    // no servos mapped: the trim's controls hold
+    let v = json(&ap.handle(&packet(0, 120, [0; 4]), &mut NoSink).reply.unwrap());
+    let a: Vec<f64> = v["imu"]["accel_body"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let q: Vec<f64> = v["quaternion"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    // ArduPilot's Euler angles of the quaternion (body to NED, [w, x, y, z])
+    let roll = (2.0 * (q[0] * q[1] + q[2] * q[3])).atan2(1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]));
+    let pitch = (2.0 * (q[0] * q[2] - q[3] * q[1])).asin();
+    let e = start.state.euler_rad();
+    assert!((roll - e.x).abs() < 1e-3 && (pitch - e.y).abs() < 1e-3, "{roll} {pitch} vs {e:?}");
+    // steady flight: the specific force is gravity's opposite in body axes
+    let g = 9.80665;
+    let want = [g * pitch.sin(), -g * roll.sin() * pitch.cos(), -g * roll.cos() * pitch.cos()];
+    for k in 0..3 {
+        assert!((a[k] - want[k]).abs() < 0.01, "accel_body {a:?} vs {want:?}");
+    }
+}
+
+#[test]
+fn an_aileron_pulse_flies_the_same_physics_as_a_run() {
+    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
+    let rate = 120u16;
+    let cfg = SimConfig::for_aircraft(&ac, 1.0 / f64::from(rate));
+    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let servos = ServoMap::ardupilot_default();
+    let pwm = [1700u16, 1480, 1600, 1510];
+    let mut ap = ArduPilot::new(&ac, cfg, start.clone(), servos.clone());
+    // the same commands, scripted
+    let mut padded = [0u16; 16];
+    padded[..4].copy_from_slice(&pwm);
+    let commanded = servos.controls(&padded, &ac.controls, &start.controls);
+    let mut run =
+        Session::new(&ac, cfg, start.clone(), Box::new(Scripted::new(Maneuver::default(), commanded, "same")));
+    let mut worst = 0.0f64;
+    for k in 0..240u32 {
+        let v = json(&ap.handle(&packet(k, rate, pwm), &mut NoSink).reply.unwrap());
+        run.step(&mut NoSink, false).unwrap();
+        let p = v["imu"]["gyro"][0].as_f64().unwrap();
+        worst = worst.max((p - run.sim().state().omega_body_rps.x).abs());
+    }
+    let p_end = run.sim().state().omega_body_rps.x;
+    assert!(p_end.abs() > 0.05, "the aileron rolls the aircraft: p = {p_end}");
+    assert!(worst <= 1e-9, "SITL and the run differ by {worst} rad/s");
+}
+
+#[test]
+fn bad_datagrams_warn_once_and_do_not_step() {
+    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
+    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
+    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let mut ap = ArduPilot::new(&ac, cfg, start, ServoMap::ardupilot_default());
+    let h = ap.handle(&[1, 2, 3], &mut NoSink);
+    assert!(h.reply.is_none() && h.warning.unwrap().contains("datagram"));
+    assert!(ap.handle(&[1, 2, 3], &mut NoSink).warning.is_none(), "the same warning once");
+    let mut bad = packet(0, 120, [1500; 4]);
+    bad[0] = 0;
+    let h = ap.handle(&bad, &mut NoSink);
+    assert!(h.reply.is_none() && h.warning.unwrap().contains("magic"));
+    assert!(ap.session().is_none(), "nothing flew");
+    // a pulse out of range: clamped, warned
+    let h = ap.handle(&packet(0, 120, [2500, 1500, 1500, 1500]), &mut NoSink);
+    assert!(h.reply.is_some() && h.warning.unwrap().contains("outside"));
+}
