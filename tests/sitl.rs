@@ -123,3 +123,34 @@ fn bad_datagrams_warn_once_and_do_not_step() {
     let h = ap.handle(&packet(0, 120, [2500, 1500, 1500, 1500]), &mut NoSink);
     assert!(h.reply.is_some() && h.warning.unwrap().contains("outside"));
 }
+
+/// `x2c sitl ardupilot` over a real UDP socket on loopback: a client sends SITL's packets from
+/// its own port and reads one JSON line per packet; `--duration` ends the flight.
+#[test]
+fn the_command_answers_over_udp() {
+    use std::io::BufRead;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
+        .args(["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--duration", "1"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut first = String::new();
+    out.read_line(&mut first).unwrap();
+    let addr = first.split("udp://").nth(1).and_then(|r| r.split_whitespace().next()).unwrap().to_string();
+    let client = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    client.set_read_timeout(Some(std::time::Duration::from_secs(5))).unwrap();
+    let mut buf = [0u8; 4096];
+    for k in 0..120u32 {
+        client.send_to(&packet(k, 120, [1500; 4]), &addr).unwrap();
+        let (n, _) = client.recv_from(&mut buf).unwrap();
+        let v = json(std::str::from_utf8(&buf[..n]).unwrap());
+        assert!(v["airspeed"].as_f64().unwrap() > 20.0);
+    }
+    let status = child.wait().unwrap();
+    assert!(status.success());
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut out, &mut rest).unwrap();
+    assert!(rest.contains("Answered 120 packets"), "{rest}");
+}

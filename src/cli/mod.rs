@@ -14,6 +14,7 @@ mod perf;
 mod plot;
 mod propeller;
 mod run;
+mod sitl;
 mod stall;
 mod trim;
 mod turbulence;
@@ -55,6 +56,7 @@ enum Command {
     FgScript(fgscript::FgScriptArgs),
     Joystick(joystick::JoystickArgs),
     Turbulence(turbulence::TurbulenceArgs),
+    Sitl(sitl::SitlArgs),
 }
 
 /// Parses the command line.
@@ -80,6 +82,7 @@ pub fn run(args: Args) -> Result<u8> {
         Command::Propeller(a) => propeller::run(a),
         Command::Fly(a) => fly::run(a),
         Command::Turbulence(a) => turbulence::run(a),
+        Command::Sitl(a) => sitl::run(a),
         Command::FgScript(a) => fgscript::run(a),
         Command::Joystick(a) => joystick::run(a),
     }

@@ -194,3 +194,55 @@ pub fn reply_of(session: &Session<'_>, ac: &Aircraft) -> Reply {
             .then_some(Battery { voltage: s.power.battery_v, current: s.power.current_a }),
     }
 }
+
+/// How a served flight ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Served {
+    /// Packets answered.
+    pub replies: u64,
+    /// Warnings given.
+    pub warnings: Vec<String>,
+    /// Flight time at the end \[s\].
+    pub t_end_s: f64,
+}
+
+/// Serves SITL on `socket` until the flight time reaches `duration_s` (if given) or `stop`
+/// turns true. The socket's read timeout bounds each wait (so a stop is seen); each datagram is
+/// answered to its sender. `warn` hears each warning as it happens.
+pub fn serve_udp(
+    socket: &std::net::UdpSocket,
+    ap: &mut ArduPilot<'_>,
+    sinks: &mut dyn Sink,
+    duration_s: Option<f64>,
+    stop: &std::sync::atomic::AtomicBool,
+    warn: &mut dyn FnMut(&str),
+) -> std::io::Result<Served> {
+    let mut buf = [0u8; 2048];
+    let mut served = Served { replies: 0, warnings: Vec::new(), t_end_s: 0.0 };
+    while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+        let (n, from) = match socket.recv_from(&mut buf) {
+            Ok(x) => x,
+            Err(e) if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) => continue,
+            Err(e) if e.kind() == std::io::ErrorKind::ConnectionReset => continue,
+            Err(e) => return Err(e),
+        };
+        let h = ap.handle(buf.get(..n).unwrap_or(&[]), sinks);
+        if let Some(w) = &h.warning {
+            warn(w);
+            served.warnings.push(w.clone());
+        }
+        if let Some(line) = &h.reply {
+            // a reply that cannot be sent now is lost: SITL resends the frame
+            if socket.send_to(line.as_bytes(), from).is_ok() {
+                served.replies += 1;
+            }
+        }
+        if let Some(s) = ap.session() {
+            served.t_end_s = s.t_s();
+            if duration_s.is_some_and(|d| s.t_s() >= d - 1e-9) {
+                break;
+            }
+        }
+    }
+    Ok(served)
+}
