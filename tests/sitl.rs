@@ -154,3 +154,34 @@ fn the_command_answers_over_udp() {
     std::io::Read::read_to_string(&mut out, &mut rest).unwrap();
     assert!(rest.contains("Answered 120 packets"), "{rest}");
 }
+
+/// The loop closed through the wire: tests/sitl/bank_hold.py, a small autopilot written from
+/// ArduPilot's packet format (P-I-D on roll, P-I on pitch under a slow altitude loop), holds
+/// 20 deg of bank for 60 s within 2 deg, started at 3,000 ft.
+#[test]
+fn an_autopilot_over_the_protocol_holds_twenty_degrees_of_bank() {
+    use std::io::BufRead;
+    let python = std::process::Command::new("python3").arg("--version").output();
+    if python.is_err() {
+        assert!(std::env::var("CI").as_deref() != Ok("true"), "CI=true: python3 is missing");
+        eprintln!("SKIPPED: no python3 here");
+        return;
+    }
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
+        .args(["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--alt-ft", "3000", "--duration", "75"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut first = String::new();
+    out.read_line(&mut first).unwrap();
+    let addr = first.split("udp://").nth(1).and_then(|r| r.split_whitespace().next()).unwrap().to_string();
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/sitl/bank_hold.py");
+    let o = std::process::Command::new("python3").arg(&script).arg(&addr).arg("75").output().unwrap();
+    let so = String::from_utf8_lossy(&o.stdout);
+    eprintln!("{so}");
+    assert!(child.wait().unwrap().success());
+    assert!(o.status.success() && so.contains("bank held"), "{so}{}", String::from_utf8_lossy(&o.stderr));
+    let worst: f64 = so.split("= ").nth(1).and_then(|r| r.split_whitespace().next()).unwrap().parse().unwrap();
+    println!("FIGURE bank hold through the ArduPilot protocol: max |phi - 20 deg| {worst} deg over 60 s");
+}
