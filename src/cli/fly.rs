@@ -117,6 +117,10 @@ pub struct FlyArgs {
     start: StartArg,
     #[command(flatten)]
     condition: super::ConditionArgs,
+    /// Fly with the package's stability augmentation (its [sas] gains): pitch and yaw
+    /// dampers and a roll-attitude hold to wings level, added to the commands each step.
+    #[arg(long)]
+    sas: bool,
     #[command(flatten)]
     env: super::EnvArgs,
 }
@@ -343,6 +347,10 @@ pub fn run(a: FlyArgs) -> Result<u8> {
         StartKind::Approach => "the approach",
     };
     let mut session = Session::new(&ac, cfg, start, driver).with_gusts(&gusts);
+    if let Some(sas) = super::sas(&ac, a.sas)? {
+        println!("{}", x2c::sim::control::Controller::describe(&sas));
+        session = session.with_controller(Box::new(sas));
+    }
     screen.say(&format!(
         "Flying {} from {from} with {}; {} at {:.0} Hz; dt {:.5} s{}",
         ac.name,

@@ -97,6 +97,15 @@ fn load_package(path: Option<&Path>) -> Result<Package> {
 }
 
 /// Converts the package to the engine's aircraft, or explains every problem.
+/// The package's stability augmentation, when `--sas` asks for it.
+fn sas(ac: &x2c::sim::aircraft::Aircraft, on: bool) -> Result<Option<x2c::sim::control::Sas>> {
+    match (on, ac.sas) {
+        (false, _) => Ok(None),
+        (true, Some(gains)) => Ok(Some(x2c::sim::control::Sas { gains })),
+        (true, None) => anyhow::bail!("--sas: the package has no [sas] section with the gains (docs/package.md)"),
+    }
+}
+
 fn load_aircraft(p: &Package) -> Result<x2c::sim::aircraft::Aircraft> {
     p.aircraft().map_err(|errs| {
         let lines: Vec<String> = errs.iter().map(|d| d.to_string()).collect();

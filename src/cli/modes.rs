@@ -40,6 +40,10 @@ pub struct ModesArgs {
     /// Draw a pole plot of the modes into this file (.png or .svg).
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+    /// Fly with the package's stability augmentation (its [sas] gains): pitch and yaw
+    /// dampers and a roll-attitude hold to wings level, added to the commands each step.
+    #[arg(long)]
+    sas: bool,
     #[command(flatten)]
     env: super::EnvArgs,
 }
@@ -99,7 +103,17 @@ pub fn run(a: ModesArgs) -> Result<u8> {
             return Ok(1);
         }
     };
-    let lin = linearize(&ac, &cfg, &tp.state, &tp.controls);
+    let mut lin = linearize(&ac, &cfg, &tp.state, &tp.controls);
+    if let Some(sas) = super::sas(&ac, a.sas)? {
+        // the augmented aircraft: u = u_trim + K x
+        use x2c::sim::control::Controller;
+        if let Some(k) = sas.gain_matrix() {
+            lin.a += x2c::fmath::matmul(&lin.b, &k);
+        }
+        if !a.json {
+            println!("With the {}", sas.describe());
+        }
+    }
     let ms = modes(&lin.a)?;
     let air = air_data(&ac, &cfg.env, &tp.state);
     let cl_alpha = ac.aero.derivative(Coefficient::CL, Variable::Alpha, &aero_inputs(&air, &tp.controls));

@@ -92,6 +92,10 @@ pub struct RunArgs {
     /// NAME#1 ...) with the same seed and draws, and write its time history to --out.
     #[arg(long, value_name = "NAME", requires = "batch")]
     only: Option<String>,
+    /// Fly with the package's stability augmentation (its [sas] gains): pitch and yaw
+    /// dampers and a roll-attitude hold to wings level, added to the commands each step.
+    #[arg(long)]
+    sas: bool,
     #[command(flatten)]
     env: super::EnvArgs,
 }
@@ -172,6 +176,10 @@ pub fn run(a: RunArgs) -> Result<u8> {
     }
     let driver = Scripted::new(m.maneuver, start.controls, name);
     let mut session = Session::new(&ac, cfg, start, Box::new(driver)).with_gusts(&gusts);
+    if let Some(sas) = super::sas(&ac, a.sas)? {
+        println!("  {}", x2c::sim::control::Controller::describe(&sas));
+        session = session.with_controller(Box::new(sas));
+    }
     let progress = bar((duration * 1000.0) as u64, "  {bar:30} {percent}% {eta}");
     if duration / a.dt < 200_000.0 {
         progress.set_draw_target(indicatif::ProgressDrawTarget::hidden());

@@ -236,6 +236,28 @@ fn controls(f: &mut Findings<'_>, c: &toml::Spanned<schema::ControlsSection>) ->
     }
 }
 
+/// `[sas]`: each gain >= 0, absent 0.
+fn sas(f: &mut Findings<'_>, s: &toml::Spanned<schema::SasSection>) -> Option<crate::sim::control::SasGains> {
+    let s = s.get_ref();
+    let mut g = [0.0; 4];
+    let mut ok = true;
+    for (i, (key, v)) in [
+        ("pitch_damper_deg_per_dps", &s.pitch_damper_deg_per_dps),
+        ("yaw_damper_deg_per_dps", &s.yaw_damper_deg_per_dps),
+        ("roll_hold_deg_per_deg", &s.roll_hold_deg_per_deg),
+        ("roll_damper_deg_per_dps", &s.roll_damper_deg_per_dps),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        match f.ok(single("sas", key, v).and_then(|x| x.map(|x| x.non_negative()).transpose())) {
+            Some(x) => g[i] = x.unwrap_or(0.0),
+            None => ok = false,
+        }
+    }
+    ok.then_some(crate::sim::control::SasGains { k_q: g[0], k_r: g[1], k_phi: g[2], k_p: g[3] })
+}
+
 fn initial(f: &mut Findings<'_>, i: &toml::Spanned<schema::InitialSection>) -> Option<InitialConditions> {
     let at = Some(i.span());
     let i = i.get_ref();
@@ -584,6 +606,7 @@ impl Package {
         };
         let weight_n = mass.as_ref().map(|(m, _)| m.mass_kg() * units::G0_MPS2);
         let ground = ground(&mut f, file, weight_n);
+        let sas = file.sas.as_ref().and_then(|s| sas(&mut f, s));
         // the trim lift at the initial condition, which a stall model must allow
         let trim = match (&mass, &initial, &reference) {
             (Some((m, _)), Some(i), Some(r)) if i.tas_mps > 0.0 => {
@@ -632,6 +655,7 @@ impl Package {
                 initial,
                 alpha_max_rad,
                 ground,
+                sas,
             }),
             _ => Err(f.diagnostics),
         }

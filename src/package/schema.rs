@@ -62,6 +62,28 @@ pub struct AircraftFile {
     /// Landing gear and structural contact points.
     #[serde(default)]
     pub gear: Vec<Spanned<GearEntry>>,
+    /// Stability augmentation gains (`--sas`).
+    #[serde(default)]
+    pub sas: Option<Spanned<SasSection>>,
+}
+
+/// `[sas]`: the stability augmentation's gains, each >= 0 (0 or absent: that loop is off). A
+/// surface per rate is in deg/(deg/s) (seconds), per angle in deg/deg.
+#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct SasSection {
+    /// Elevator per pitch rate.
+    #[serde(default)]
+    pub pitch_damper_deg_per_dps: Num,
+    /// Rudder per yaw rate.
+    #[serde(default)]
+    pub yaw_damper_deg_per_dps: Num,
+    /// Aileron per bank angle (to wings level).
+    #[serde(default)]
+    pub roll_hold_deg_per_deg: Num,
+    /// Aileron per roll rate.
+    #[serde(default)]
+    pub roll_damper_deg_per_dps: Num,
 }
 
 /// What the gear survives, and how wheels slide.

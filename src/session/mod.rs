@@ -506,6 +506,8 @@ pub struct Session<'a> {
     gusts: Vec<TimedGust>,
     /// Gusts the driver started, on their way to the simulation.
     started_gusts: Vec<TimedGust>,
+    /// The control law between the driver and the actuators (`--sas`).
+    controller: Option<Box<dyn crate::sim::control::Controller + 'a>>,
 }
 
 impl<'a> Session<'a> {
@@ -527,7 +529,15 @@ impl<'a> Session<'a> {
             rolling: false,
             gusts: Vec::new(),
             started_gusts: Vec::new(),
+            controller: None,
         }
+    }
+
+    /// Puts a control law between the driver and the actuators: called each step with the
+    /// state at the step's start (see [`crate::sim::control`]).
+    pub fn with_controller(mut self, c: Box<dyn crate::sim::control::Controller + 'a>) -> Self {
+        self.controller = Some(c);
+        self
     }
 
     /// Adds discrete gusts that start at their times, in this flight and after every reset.
@@ -597,6 +607,19 @@ impl<'a> Session<'a> {
         for g in self.started_gusts.drain(..) {
             self.sim.add_gust(g);
         }
+        let cmd = match &mut self.controller {
+            None => cmd,
+            Some(c) => {
+                let st = self.sim.state();
+                let sensed = crate::sim::control::Sensed {
+                    t_s: self.sim.t_s(),
+                    omega_body_rps: st.omega_body_rps,
+                    euler_rad: st.euler_rad(),
+                    tas_mps: self.sim.air_at_last_step().tas_mps,
+                };
+                c.command(&sensed, &cmd)
+            }
+        };
         self.sim.command(&cmd);
     }
 
@@ -759,6 +782,9 @@ impl<'a> Session<'a> {
         self.sim = Sim::new(self.aircraft, self.config, self.start.state, self.start.controls);
         for g in &self.gusts {
             self.sim.add_gust(*g);
+        }
+        if let Some(c) = &mut self.controller {
+            c.reset();
         }
         self.driver.reset(self.start.controls);
         self.resets += 1;

@@ -332,6 +332,8 @@ pub struct Aircraft {
     pub alpha_max_rad: f64,
     /// Landing gear and structural contact points (none: the aircraft flies through the ground).
     pub ground: super::gear::Ground,
+    /// The stability augmentation's gains (a package's `[sas]`), used with `--sas`.
+    pub sas: Option<super::control::SasGains>,
 }
 
 impl Aircraft {

@@ -3,6 +3,7 @@
 
 pub mod aero;
 pub mod aircraft;
+pub mod control;
 pub mod engine;
 pub mod eom;
 pub mod gear;
