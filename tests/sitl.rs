@@ -130,7 +130,7 @@ fn bad_datagrams_warn_once_and_do_not_step() {
 fn the_command_answers_over_udp() {
     use std::io::BufRead;
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
-        .args(["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--duration", "1"])
+        .args(["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--start", "air", "--duration", "1"])
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -168,7 +168,18 @@ fn an_autopilot_over_the_protocol_holds_twenty_degrees_of_bank() {
         return;
     }
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
-        .args(["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--alt-ft", "3000", "--duration", "75"])
+        .args([
+            "sitl",
+            "ardupilot",
+            "--listen",
+            "127.0.0.1:0",
+            "--start",
+            "air",
+            "--alt-ft",
+            "3000",
+            "--duration",
+            "75",
+        ])
         .stdout(std::process::Stdio::piped())
         .spawn()
         .unwrap();
@@ -184,4 +195,34 @@ fn an_autopilot_over_the_protocol_holds_twenty_degrees_of_bank() {
     assert!(o.status.success() && so.contains("bank held"), "{so}{}", String::from_utf8_lossy(&o.stderr));
     let worst: f64 = so.split("= ").nth(1).and_then(|r| r.split_whitespace().next()).unwrap().parse().unwrap();
     println!("FIGURE bank hold through the ArduPilot protocol: max |phi - 20 deg| {worst} deg over 60 s");
+}
+
+/// A package's `[[servo]]` channels replace ArduPlane's defaults; a bad one is reported at its
+/// line, under its key.
+#[test]
+fn servo_channels_come_from_the_package() {
+    use x2c::sim::servos::Function;
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("p");
+    std::fs::create_dir_all(p.join("tables")).unwrap();
+    let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("aircraft/x2c");
+    for f in std::fs::read_dir(repo.join("tables")).unwrap() {
+        let f = f.unwrap();
+        std::fs::copy(f.path(), p.join("tables").join(f.file_name())).unwrap();
+    }
+    let base = std::fs::read_to_string(repo.join("aircraft.toml")).unwrap();
+    let with = format!(
+        "{base}\n[[servo]]\nchannel = 5\nfunction = \"elevator\"\nreversed = true\n\n[[servo]]\nchannel = 1\nfunction = \"aileron\"\nmin_us = 1000\nmax_us = 2000\n"
+    );
+    std::fs::write(p.join("aircraft.toml"), &with).unwrap();
+    let ac = x2c::package::Package::load(&p).unwrap().aircraft().unwrap();
+    assert_eq!(ac.servos.servos.len(), 2);
+    assert_eq!((ac.servos.servos[0].channel, ac.servos.servos[0].function), (5, Function::Elevator));
+    assert!(ac.servos.servos[0].reversed);
+    let bad = format!("{base}\n[[servo]]\nchannel = 3\nfunction = \"flaps\"\n");
+    std::fs::write(p.join("aircraft.toml"), &bad).unwrap();
+    let line = bad.lines().position(|l| l.starts_with("function = \"flaps\"")).unwrap() + 1;
+    let errs = x2c::package::Package::load(&p).unwrap().aircraft().unwrap_err();
+    let text: Vec<String> = errs.iter().map(|d| d.to_string()).collect();
+    assert!(text.iter().any(|t| t.contains(&format!(":{line}:")) && t.contains("flaps")), "{text:?}");
 }

@@ -6,7 +6,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use x2c::session::sitl::{ArduPilot, serve_udp};
 use x2c::session::{StartKind, start_point};
 use x2c::sim::engine::SimConfig;
-use x2c::sim::servos::ServoMap;
 
 /// Fly the aircraft under an autopilot's software-in-the-loop simulation.
 ///
@@ -14,8 +13,9 @@ use x2c::sim::servos::ServoMap;
 /// 127.0.0.1:9002), and for each servo packet SITL sends (16 or 32 channels) it steps the flight
 /// 1/frame_rate and answers with one JSON line (time, IMU rates and specific force, position,
 /// velocity, attitude quaternion, airspeed), in lockstep. A restarted SITL (its frame count back
-/// to 0) restarts the flight. The servos are ArduPlane's defaults: SERVO1 aileron, SERVO2
-/// elevator, SERVO3 throttle, SERVO4 rudder (1100..1900 us about 1500, throttle 1000..2000).
+/// to 0) restarts the flight. The servos are the package's [[servo]] channels, by default
+/// ArduPlane's: SERVO1 aileron, SERVO2 elevator, SERVO3 throttle, SERVO4 rudder (1100..1900 us
+/// about 1500, throttle 1000..2000).
 ///
 /// Then, in ArduPilot's tree: sim_vehicle.py -v ArduPlane --model JSON:127.0.0.1
 ///
@@ -30,9 +30,10 @@ pub struct SitlArgs {
     /// Where to listen (loopback by default; a wider address must be given explicitly).
     #[arg(long, default_value = "127.0.0.1:9002")]
     listen: std::net::SocketAddr,
-    /// Start trimmed in the air at the package's initial conditions, or parked on the runway.
-    #[arg(long, value_enum, default_value_t = StartArg::Air)]
-    start: StartArg,
+    /// Start parked on the runway (the default for an aircraft with landing gear) or trimmed
+    /// in the air (at --tas-kts/--alt-ft, default the package's initial conditions).
+    #[arg(long, value_enum)]
+    start: Option<StartArg>,
     /// Stop after this much flight time (s) (default: until Ctrl-C).
     #[arg(long)]
     duration: Option<f64>,
@@ -64,8 +65,10 @@ pub fn run(a: SitlArgs) -> Result<u8> {
     let ac = super::load_aircraft(&pkg)?;
     let cfg = SimConfig { env: a.env.environment(&ac)?, ..SimConfig::default() };
     let kind = match a.start {
-        StartArg::Air => StartKind::Trim,
-        StartArg::Runway => StartKind::Runway,
+        Some(StartArg::Air) => StartKind::Trim,
+        Some(StartArg::Runway) => StartKind::Runway,
+        None if ac.ground.contacts.is_empty() => StartKind::Trim,
+        None => StartKind::Runway,
     };
     let start = start_point(&ac, &cfg, kind, None, &a.condition.condition(), None)?;
     let socket = std::net::UdpSocket::bind(a.listen).with_context(|| format!("cannot listen on {}", a.listen))?;
@@ -78,7 +81,7 @@ pub fn run(a: SitlArgs) -> Result<u8> {
     let stop = Arc::new(AtomicBool::new(false));
     let q = stop.clone();
     let _ = ctrlc::set_handler(move || q.store(true, Ordering::SeqCst));
-    let mut ap = ArduPilot::new(&ac, cfg, start, ServoMap::ardupilot_default());
+    let mut ap = ArduPilot::new(&ac, cfg, start, ac.servos.clone());
     let served =
         serve_udp(&socket, &mut ap, &mut x2c::session::NoSink, a.duration, &stop, &mut |w| eprintln!("x2c: {w}"))?;
     println!("Answered {} packets; flight time {:.3} s", served.replies, served.t_end_s);

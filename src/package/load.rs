@@ -236,6 +236,58 @@ fn controls(f: &mut Findings<'_>, c: &toml::Spanned<schema::ControlsSection>) ->
     }
 }
 
+/// `[[servo]]`: the channels (default ArduPlane's four); each channel and function once.
+fn servos(f: &mut Findings<'_>, entries: &[toml::Spanned<schema::ServoEntry>]) -> crate::sim::servos::ServoMap {
+    use crate::sim::servos::{Function, Servo, ServoMap};
+    if entries.is_empty() {
+        return ServoMap::ardupilot_default();
+    }
+    let mut map = ServoMap::default();
+    for e in entries {
+        let span = e.span();
+        let at = Some(&span);
+        let e = e.get_ref();
+        let function = match e.function.get_ref().as_str() {
+            "aileron" => Function::Aileron,
+            "elevator" => Function::Elevator,
+            "throttle" => Function::Throttle,
+            "rudder" => Function::Rudder,
+            other => {
+                f.error(
+                    "servo",
+                    Some(&e.function.span()),
+                    format!("[[servo]] function = \"{other}\": give aileron, elevator, throttle or rudder"),
+                );
+                continue;
+            }
+        };
+        let channel = *e.channel.get_ref();
+        if !(1..=32).contains(&channel) {
+            f.error("servo", Some(&e.channel.span()), format!("[[servo]] channel = {channel}: must be 1..32"));
+            continue;
+        }
+        let (lo, hi) = if function == Function::Throttle { (1000.0, 2000.0) } else { (1100.0, 1900.0) };
+        let num = |v: &crate::given::Num, d: f64| v.as_ref().map_or(d, |x| *x.get_ref());
+        let (min_us, trim_us, max_us) = (num(&e.min_us, lo), num(&e.trim_us, 1500.0), num(&e.max_us, hi));
+        let ordered =
+            if function == Function::Throttle { min_us < max_us } else { min_us < trim_us && trim_us < max_us };
+        if !ordered || ![min_us, trim_us, max_us].iter().all(|x| x.is_finite()) {
+            f.error(
+                "servo",
+                at,
+                format!("[[servo]] channel {channel}: min_us {min_us}, trim_us {trim_us}, max_us {max_us} must rise (min < trim < max)"),
+            );
+            continue;
+        }
+        if map.servos.iter().any(|s: &Servo| s.channel as i64 == channel || s.function == function) {
+            f.error("servo", at, format!("[[servo]] channel {channel}: a channel or a function given twice"));
+            continue;
+        }
+        map.servos.push(Servo { channel: channel as usize, function, reversed: e.reversed, min_us, trim_us, max_us });
+    }
+    map
+}
+
 /// `[sas]`: each gain >= 0, absent 0.
 fn sas(f: &mut Findings<'_>, s: &toml::Spanned<schema::SasSection>) -> Option<crate::sim::control::SasGains> {
     let s = s.get_ref();
@@ -607,6 +659,7 @@ impl Package {
         let weight_n = mass.as_ref().map(|(m, _)| m.mass_kg() * units::G0_MPS2);
         let ground = ground(&mut f, file, weight_n);
         let sas = file.sas.as_ref().and_then(|s| sas(&mut f, s));
+        let servos = servos(&mut f, &file.servo);
         // the trim lift at the initial condition, which a stall model must allow
         let trim = match (&mass, &initial, &reference) {
             (Some((m, _)), Some(i), Some(r)) if i.tas_mps > 0.0 => {
@@ -656,6 +709,7 @@ impl Package {
                 alpha_max_rad,
                 ground,
                 sas,
+                servos,
             }),
             _ => Err(f.diagnostics),
         }

@@ -65,6 +65,31 @@ pub struct AircraftFile {
     /// Stability augmentation gains (`--sas`).
     #[serde(default)]
     pub sas: Option<Spanned<SasSection>>,
+    /// An autopilot's servo outputs (`x2c sitl`; default ArduPlane's channels 1-4).
+    #[serde(default)]
+    pub servo: Vec<Spanned<ServoEntry>>,
+}
+
+/// `[[servo]]`: one autopilot output channel.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoEntry {
+    /// The channel, 1..32 (SERVO1 is 1).
+    pub channel: Spanned<i64>,
+    /// aileron | elevator | throttle | rudder.
+    pub function: Spanned<String>,
+    /// Reversed (SERVOn_REVERSED).
+    #[serde(default)]
+    pub reversed: bool,
+    /// SERVOn_MIN \[us\] (default 1100; throttle 1000).
+    #[serde(default)]
+    pub min_us: Num,
+    /// SERVOn_TRIM \[us\] (default 1500; unused for the throttle).
+    #[serde(default)]
+    pub trim_us: Num,
+    /// SERVOn_MAX \[us\] (default 1900; throttle 2000).
+    #[serde(default)]
+    pub max_us: Num,
 }
 
 /// `[sas]`: the stability augmentation's gains, each >= 0 (0 or absent: that loop is off). A

@@ -334,6 +334,8 @@ pub struct Aircraft {
     pub ground: super::gear::Ground,
     /// The stability augmentation's gains (a package's `[sas]`), used with `--sas`.
     pub sas: Option<super::control::SasGains>,
+    /// An autopilot's servo outputs (a package's `[[servo]]`, default ArduPlane's).
+    pub servos: super::servos::ServoMap,
 }
 
 impl Aircraft {

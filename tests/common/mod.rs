@@ -231,6 +231,7 @@ pub fn rigid_body(mass_kg: f64, ixx: f64, iyy: f64, izz: f64, ixz: f64) -> x2c::
         alpha_max_rad: 0.3,
         ground: Default::default(),
         sas: None,
+        servos: Default::default(),
     }
 }
 
