@@ -129,8 +129,11 @@ fn bad_datagrams_warn_once_and_do_not_step() {
 #[test]
 fn the_command_answers_over_udp() {
     use std::io::BufRead;
+    let dir = tempfile::tempdir().unwrap();
+    let record = dir.path().join("sitl.csv");
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
-        .args(["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--start", "air", "--duration", "1"])
+        .args(["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--start", "air", "--duration", "1", "--record"])
+        .arg(&record)
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -153,6 +156,10 @@ fn the_command_answers_over_udp() {
     let mut rest = String::new();
     std::io::Read::read_to_string(&mut out, &mut rest).unwrap();
     assert!(rest.contains("Answered 120 packets"), "{rest}");
+    // the record: a row per step, as `x2c run` writes them
+    let text = std::fs::read_to_string(&record).unwrap();
+    assert_eq!(text.lines().count(), 121, "header and 120 rows");
+    assert!(text.starts_with("t_s,"));
 }
 
 /// The loop closed through the wire: tests/sitl/bank_hold.py, a small autopilot written from

@@ -139,7 +139,7 @@ enum StartArg {
 }
 
 /// Creates a file for streaming: refuses to replace an existing one without `force`.
-fn create_stream(path: &Path, force: bool) -> Result<BufWriter<File>> {
+pub(super) fn create_stream(path: &Path, force: bool) -> Result<BufWriter<File>> {
     let mut o = std::fs::OpenOptions::new();
     o.write(true);
     if force {

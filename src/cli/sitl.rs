@@ -3,7 +3,11 @@
 use anyhow::{Context, Result, bail};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use x2c::io::sink::record::Recorder;
+use x2c::peers::flightgear::display::{Display, FdmContext};
+use x2c::peers::flightgear::net::{FDM_VERSION, FdmSender};
 use x2c::session::sitl::{ArduPilot, serve_udp};
+use x2c::session::{Sink, Sinks};
 use x2c::session::{StartKind, start_point};
 use x2c::sim::engine::SimConfig;
 
@@ -37,6 +41,19 @@ pub struct SitlArgs {
     /// Stop after this much flight time (s) (default: until Ctrl-C).
     #[arg(long)]
     duration: Option<f64>,
+    /// Show the flight in FlightGear: FGNetFDM packets to this address (as `x2c fly`; see
+    /// `x2c fg-script`).
+    #[arg(long, value_name = "ADDR")]
+    fg: Option<std::net::SocketAddr>,
+    /// FGNetFDM packet rate (Hz of flight time).
+    #[arg(long, default_value_t = 60.0)]
+    fg_rate_hz: f64,
+    /// Record the flight as `x2c run`'s CSV.
+    #[arg(long, value_name = "FILE")]
+    record: Option<std::path::PathBuf>,
+    /// Overwrite the record.
+    #[arg(long)]
+    force: bool,
     #[command(flatten)]
     condition: super::ConditionArgs,
     #[command(flatten)]
@@ -81,9 +98,42 @@ pub fn run(a: SitlArgs) -> Result<u8> {
     let stop = Arc::new(AtomicBool::new(false));
     let q = stop.clone();
     let _ = ctrlc::set_handler(move || q.store(true, Ordering::SeqCst));
+    if !(a.fg_rate_hz > 0.0 && a.fg_rate_hz <= 1000.0) {
+        bail!("--fg-rate-hz {}: must be in (0, 1000]", a.fg_rate_hz);
+    }
+    let moving = cfg.env.has_wind();
+    let mut recorder = match &a.record {
+        Some(p) => Some(Recorder::with_wind(super::fly::create_stream(p, a.force)?, &ac, moving)?),
+        None => None,
+    };
+    let mut display = match a.fg {
+        Some(addr) => {
+            let sender = FdmSender::new(addr).with_context(|| format!("cannot open a UDP socket toward {addr}"))?;
+            Some(Display::<std::io::Sink>::new(
+                Some(sender),
+                None,
+                FdmContext::for_aircraft(&ac, FDM_VERSION),
+                a.fg_rate_hz,
+            ))
+        }
+        None => None,
+    };
     let mut ap = ArduPilot::new(&ac, cfg, start, ac.servos.clone());
-    let served =
-        serve_udp(&socket, &mut ap, &mut x2c::session::NoSink, a.duration, &stop, &mut |w| eprintln!("x2c: {w}"))?;
+    let served = {
+        let mut sinks = Sinks::new()
+            .with_opt(recorder.as_mut().map(|r| r as &mut dyn Sink))
+            .with_opt(display.as_mut().map(|d| d as &mut dyn Sink));
+        let s = serve_udp(&socket, &mut ap, &mut sinks, a.duration, &stop, &mut |w| eprintln!("x2c: {w}"))?;
+        if let Some(e) = sinks.take_error() {
+            eprintln!("x2c: a sink failed: {e}");
+        }
+        s
+    };
     println!("Answered {} packets; flight time {:.3} s", served.replies, served.t_end_s);
+    if let (Some(r), Some(p)) = (recorder, &a.record) {
+        let rows = r.rows();
+        r.finish().with_context(|| format!("writing {}", p.display()))?;
+        println!("Record: {} ({rows} rows)", p.display());
+    }
     Ok(0)
 }
