@@ -15,6 +15,7 @@ pub mod modes;
 pub mod perf;
 pub mod powerplant;
 pub mod propeller;
+pub mod sensors;
 pub mod servos;
 pub mod stall;
 pub mod state;
