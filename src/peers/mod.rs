@@ -4,3 +4,4 @@
 pub mod ardupilot;
 pub mod flightgear;
 pub mod jsbsim;
+pub mod px4;
