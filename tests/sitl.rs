@@ -233,3 +233,42 @@ fn servo_channels_come_from_the_package() {
     let text: Vec<String> = errs.iter().map(|d| d.to_string()).collect();
     assert!(text.iter().any(|t| t.contains(&format!(":{line}:")) && t.contains("flaps")), "{text:?}");
 }
+
+/// pymavlink as PX4 (tests/sitl/run_px4.sh): HIL_SENSOR and HIL_GPS decode with the right
+/// units and signs, and HIL_ACTUATOR_CONTROLS in lockstep roll the aircraft the way PX4 means.
+#[test]
+fn pymavlink_as_px4_reads_the_sensors_and_flies_the_aircraft() {
+    use std::io::BufRead;
+    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
+        .args(["sitl", "px4", "--listen", "127.0.0.1:0", "--start", "air", "--duration", "3"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut first = String::new();
+    out.read_line(&mut first).unwrap();
+    let addr = first.split("tcp://").nth(1).and_then(|r| r.split_whitespace().next()).unwrap().to_string();
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/sitl/run_px4.sh");
+    let [lat, lon] = ac.initial.lat_lon_rad.map(f64::to_degrees);
+    let o = std::process::Command::new("bash")
+        .arg(&script)
+        .arg(&addr)
+        .arg(lat.to_string())
+        .arg(lon.to_string())
+        .arg(ac.initial.altitude_m.to_string())
+        .output()
+        .unwrap();
+    let so = String::from_utf8_lossy(&o.stdout);
+    let se = String::from_utf8_lossy(&o.stderr);
+    eprintln!("{so}");
+    let ci = std::env::var("CI").as_deref() == Ok("true");
+    if o.status.code() == Some(77) {
+        let _ = child.kill();
+        assert!(!ci, "CI=true: pymavlink could not be installed:\n{se}");
+        eprintln!("SKIPPED: pymavlink could not be installed here:\n{se}");
+        return;
+    }
+    let _ = child.wait();
+    assert!(o.status.success() && so.contains("px4 ok"), "{so}\n{se}");
+}

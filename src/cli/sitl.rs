@@ -31,9 +31,22 @@ pub struct SitlArgs {
     autopilot: AutopilotArg,
     #[command(flatten)]
     package: super::PackageArg,
-    /// Where to listen (loopback by default; a wider address must be given explicitly).
-    #[arg(long, default_value = "127.0.0.1:9002")]
-    listen: std::net::SocketAddr,
+    /// Where to listen (loopback by default, 127.0.0.1:9002 for ArduPilot's UDP and
+    /// 127.0.0.1:4560 for PX4's TCP; a wider address must be given explicitly).
+    #[arg(long)]
+    listen: Option<std::net::SocketAddr>,
+    /// PX4: the sensor (and physics) rate (Hz), PX4's IMU rate.
+    #[arg(long, default_value_t = 250.0)]
+    rate_hz: f64,
+    /// PX4: the Earth's magnetic field, north,east,down (gauss).
+    #[arg(
+        long,
+        value_name = "N,E,D",
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        default_value = "0.21,0.015,0.42"
+    )]
+    mag_ned_gauss: Vec<f64>,
     /// Start parked on the runway (the default for an aircraft with landing gear) or trimmed
     /// in the air (at --tas-kts/--alt-ft, default the package's initial conditions).
     #[arg(long, value_enum)]
@@ -63,6 +76,7 @@ pub struct SitlArgs {
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
 enum AutopilotArg {
     Ardupilot,
+    Px4,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -72,7 +86,6 @@ enum StartArg {
 }
 
 pub fn run(a: SitlArgs) -> Result<u8> {
-    let AutopilotArg::Ardupilot = a.autopilot;
     if let Some(d) = a.duration {
         if !(d > 0.0 && d.is_finite()) {
             bail!("--duration must be > 0");
@@ -88,7 +101,11 @@ pub fn run(a: SitlArgs) -> Result<u8> {
         None => StartKind::Runway,
     };
     let start = start_point(&ac, &cfg, kind, None, &a.condition.condition(), None)?;
-    let socket = std::net::UdpSocket::bind(a.listen).with_context(|| format!("cannot listen on {}", a.listen))?;
+    if let AutopilotArg::Px4 = a.autopilot {
+        return px4(&a, &ac, cfg, start);
+    }
+    let listen = a.listen.unwrap_or(std::net::SocketAddr::from(([127, 0, 0, 1], 9002)));
+    let socket = std::net::UdpSocket::bind(listen).with_context(|| format!("cannot listen on {listen}"))?;
     socket.set_read_timeout(Some(std::time::Duration::from_millis(100)))?;
     println!(
         "x2c is ArduPilot SITL's physics for {} on udp://{} (JSON back-end; ArduPlane's servo channels 1-4). Waiting for SITL ...",
@@ -135,5 +152,47 @@ pub fn run(a: SitlArgs) -> Result<u8> {
         r.finish().with_context(|| format!("writing {}", p.display()))?;
         println!("Record: {} ({rows} rows)", p.display());
     }
+    Ok(0)
+}
+
+fn px4(
+    a: &SitlArgs,
+    ac: &x2c::sim::aircraft::Aircraft,
+    mut cfg: SimConfig,
+    start: x2c::session::StartPoint,
+) -> Result<u8> {
+    use x2c::sim::sensors::{SensorSpec, Sensors};
+    if !(a.rate_hz >= 50.0 && a.rate_hz <= 2000.0) {
+        bail!("--rate-hz {}: must be in 50..2000", a.rate_hz);
+    }
+    let [n, e, d] = a.mag_ned_gauss[..] else { bail!("--mag-ned-gauss takes three numbers: north,east,down") };
+    if ![n, e, d].iter().all(|x| x.is_finite()) {
+        bail!("--mag-ned-gauss must be finite");
+    }
+    cfg.dt_s = 1.0 / a.rate_hz;
+    let origin = x2c::geodetic::FlatEarthOrigin {
+        lat_rad: ac.initial.lat_lon_rad[0],
+        lon_rad: ac.initial.lat_lon_rad[1],
+        alt_m: 0.0,
+        heading_rad: ac.initial.frame_heading_rad,
+    };
+    let sensors = Sensors::new(SensorSpec::ideal([n, e, d]), origin, cfg.env.delta_t_k);
+    let listen = a.listen.unwrap_or(std::net::SocketAddr::from(([127, 0, 0, 1], 4560)));
+    let listener = std::net::TcpListener::bind(listen).with_context(|| format!("cannot listen on {listen}"))?;
+    println!(
+        "x2c is PX4's simulator for {} on tcp://{} (MAVLink HIL, {} Hz). Waiting for PX4 ...",
+        ac.name,
+        listener.local_addr()?,
+        a.rate_hz
+    );
+    let stop = Arc::new(AtomicBool::new(false));
+    let q = stop.clone();
+    let _ = ctrlc::set_handler(move || q.store(true, Ordering::SeqCst));
+    let mut sim = x2c::session::sitl::Px4::new(ac, cfg, start, sensors);
+    let served =
+        x2c::session::sitl::serve_px4(&listener, &mut sim, &mut x2c::session::NoSink, a.duration, &stop, &mut |w| {
+            eprintln!("x2c: {w}")
+        })?;
+    println!("Sent {} steps of sensor messages; flight time {:.3} s", served.replies, served.t_end_s);
     Ok(0)
 }

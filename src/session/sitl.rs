@@ -246,3 +246,140 @@ pub fn serve_udp(
     }
     Ok(served)
 }
+
+/// PX4's simulator over MAVLink: each step sends HIL_SENSOR (and HIL_GPS at the GPS's rate,
+/// and HIL_STATE_QUATERNION), and in lockstep waits for PX4's HIL_ACTUATOR_CONTROLS. PX4 boots
+/// on the sensor messages and sends no controls until it has, so the flight runs free until
+/// the first controls arrive (a simulator that waited from the start would deadlock).
+pub struct Px4<'a> {
+    aircraft: &'a Aircraft,
+    session: Session<'a>,
+    commanded: Rc<Cell<Controls>>,
+    sensors: crate::sim::sensors::Sensors,
+    /// PX4 has sent controls: lockstep from now on.
+    pub lockstep: bool,
+    last_fix: Option<crate::sim::sensors::GpsFix>,
+}
+
+impl<'a> Px4<'a> {
+    /// A flight of `aircraft` from `start` stepped by `config.dt_s` (PX4's IMU step, 4 ms at
+    /// 250 Hz), sensed by `sensors`.
+    pub fn new(
+        aircraft: &'a Aircraft,
+        config: SimConfig,
+        start: StartPoint,
+        sensors: crate::sim::sensors::Sensors,
+    ) -> Px4<'a> {
+        let commanded = Rc::new(Cell::new(start.controls));
+        let driver = Commanded { controls: commanded.clone() };
+        let session = Session::new(aircraft, config, start, Box::new(driver));
+        Px4 { aircraft, session, commanded, sensors, lockstep: false, last_fix: None }
+    }
+
+    /// The flight.
+    pub fn session(&self) -> &Session<'a> {
+        &self.session
+    }
+
+    /// The messages of the present instant: HIL_SENSOR, and HIL_GPS and HIL_STATE_QUATERNION
+    /// when the GPS has a new fix.
+    pub fn messages(&mut self) -> Vec<mavlink::dialects::common::MavMessage> {
+        let s = self.session.sample();
+        let r = self.sensors.read(&s);
+        let t_us = (s.t_s * 1e6).round() as u64;
+        let mut out = vec![crate::peers::px4::hil_sensor(t_us, &r)];
+        if let Some(f) = r.gps {
+            self.last_fix = Some(f);
+            out.push(crate::peers::px4::hil_gps(t_us, &f));
+        }
+        if let (Some(f), true) = (self.last_fix, r.gps.is_some()) {
+            let ias = r.pitot.map_or(s.air.tas_mps, |p| p[1]);
+            out.push(crate::peers::px4::hil_state(t_us, &s, &f, ias));
+        }
+        out
+    }
+
+    /// PX4's actuator outputs: the controls of the next step; the first turns lockstep on.
+    pub fn actuators(&mut self, controls: &[f32; 16]) {
+        self.lockstep = true;
+        let c = crate::peers::px4::controls(controls, &self.aircraft.controls, &self.commanded.get());
+        self.commanded.set(c);
+    }
+
+    /// One step with the controls last received.
+    pub fn step(&mut self, sinks: &mut dyn Sink) -> Result<(), Stop> {
+        self.session.step(sinks, true)
+    }
+}
+
+/// Serves PX4 on `listener` (one connection) until the flight time reaches `duration_s` or
+/// `stop`: sends each step's messages, then in lockstep waits (up to 1 s, then runs on with a
+/// warning) for HIL_ACTUATOR_CONTROLS. Other messages (PX4's HEARTBEAT ...) are ignored.
+pub fn serve_px4(
+    listener: &std::net::TcpListener,
+    px4: &mut Px4<'_>,
+    sinks: &mut dyn Sink,
+    duration_s: Option<f64>,
+    stop: &std::sync::atomic::AtomicBool,
+    warn: &mut dyn FnMut(&str),
+) -> std::io::Result<Served> {
+    use mavlink::dialects::common::MavMessage;
+    let (stream, _) = listener.accept()?;
+    stream.set_nodelay(true)?;
+    let mut reader = mavlink::MavlinkReader::new(stream.try_clone()?);
+    let mut writer = std::io::BufWriter::new(stream.try_clone()?);
+    let header = mavlink::MavHeader { system_id: 1, component_id: 1, sequence: 0 };
+    let mut served = Served { replies: 0, warnings: Vec::new(), t_end_s: 0.0 };
+    let mut seq = 0u8;
+    while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+        for m in px4.messages() {
+            let h = mavlink::MavHeader { sequence: seq, ..header };
+            seq = seq.wrapping_add(1);
+            if mavlink::write_v2_msg(&mut writer, h, &m).is_err() {
+                warn("PX4 disconnected");
+                served.warnings.push("PX4 disconnected".into());
+                return Ok(served);
+            }
+        }
+        std::io::Write::flush(&mut writer)?;
+        served.replies += 1;
+        // free-running until the first controls: poll; in lockstep: wait for them
+        stream.set_read_timeout(Some(std::time::Duration::from_millis(if px4.lockstep { 1000 } else { 1 })))?;
+        loop {
+            match reader.read_any_message::<MavMessage>() {
+                Ok((_, MavMessage::HIL_ACTUATOR_CONTROLS(c))) => {
+                    px4.actuators(&c.controls);
+                    break;
+                }
+                Ok(_) => continue,
+                Err(mavlink::error::MessageReadError::Io(e))
+                    if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) =>
+                {
+                    if px4.lockstep {
+                        let w = "no HIL_ACTUATOR_CONTROLS for 1 s: running on with the last".to_string();
+                        warn(&w);
+                        served.warnings.push(w);
+                    }
+                    break;
+                }
+                Err(mavlink::error::MessageReadError::Io(_)) => {
+                    warn("PX4 disconnected");
+                    served.warnings.push("PX4 disconnected".into());
+                    return Ok(served);
+                }
+                Err(_) => continue,
+            }
+        }
+        if let Err(s) = px4.step(sinks) {
+            let w = format!("{s}");
+            warn(&w);
+            served.warnings.push(w);
+            return Ok(served);
+        }
+        served.t_end_s = px4.session().t_s();
+        if duration_s.is_some_and(|d| served.t_end_s >= d - 1e-9) {
+            break;
+        }
+    }
+    Ok(served)
+}
