@@ -265,6 +265,7 @@ fn pymavlink_as_px4_reads_the_sensors_and_flies_the_aircraft() {
     let ci = std::env::var("CI").as_deref() == Ok("true");
     if o.status.code() == Some(77) {
         let _ = child.kill();
+        let _ = child.wait();
         assert!(!ci, "CI=true: pymavlink could not be installed:\n{se}");
         eprintln!("SKIPPED: pymavlink could not be installed here:\n{se}");
         return;
