@@ -273,3 +273,29 @@ fn pymavlink_as_px4_reads_the_sensors_and_flies_the_aircraft() {
     let _ = child.wait();
     assert!(o.status.success() && so.contains("px4 ok"), "{so}\n{se}");
 }
+
+/// A MAVLink peer that disconnects: one clear warning, a clean exit, no panic.
+#[test]
+fn a_px4_that_disconnects_gets_one_warning() {
+    use std::io::{BufRead, Read};
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
+        .args(["sitl", "px4", "--listen", "127.0.0.1:0", "--start", "air"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut first = String::new();
+    out.read_line(&mut first).unwrap();
+    let addr = first.split("tcp://").nth(1).and_then(|r| r.split_whitespace().next()).unwrap().to_string();
+    {
+        let mut s = std::net::TcpStream::connect(&addr).unwrap();
+        let mut buf = [0u8; 64];
+        let n = s.read(&mut buf).unwrap();
+        assert!(n > 0 && buf[0] == 0xFD, "a MAVLink 2 frame first");
+    }
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.matches("PX4 disconnected").count(), 1, "{err}");
+}
