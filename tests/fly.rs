@@ -721,19 +721,31 @@ fn a_kill_during_fly_leaves_a_readable_record() {
     child.kill().unwrap(); // SIGKILL: no handler runs
     let flown = started.elapsed().as_secs_f64();
     child.wait().unwrap();
+    // A SIGKILL can cut a write to a file short, so the last line may be torn: it then has no
+    // newline, and the record's reader leaves it out and says so. Every line before it is whole.
     let text = std::fs::read_to_string(&rec).unwrap();
-    let mut rd = csv::Reader::from_reader(text.as_bytes());
-    let ncol = rd.headers().unwrap().len();
-    assert_eq!(
-        ncol,
-        x2c::io::sink::record::columns(&x2c::package::Package::embedded().unwrap().aircraft().unwrap()).len()
-    );
+    let ncol = x2c::io::sink::record::columns(&x2c::package::Package::embedded().unwrap().aircraft().unwrap()).len();
+    let whole = &text[..text.rfind('\n').unwrap() + 1];
+    let mut rd = csv::Reader::from_reader(whole.as_bytes());
+    assert_eq!(rd.headers().unwrap().len(), ncol);
     let mut last_t = f64::NAN;
+    let mut rows = 0;
     for r in rd.records() {
         let r = r.unwrap();
-        assert_eq!(r.len(), ncol, "a torn row");
+        assert_eq!(r.len(), ncol, "a torn row before the last line");
         last_t = r[0].parse().unwrap();
+        rows += 1;
     }
+    let run = x2c::io::sink::plot::read_run(&rec).unwrap();
+    assert_eq!(run.columns["t_s"].len(), rows);
+    assert_eq!(run.columns["t_s"].last().copied(), Some(last_t));
+    let tail = &text[whole.len()..];
+    assert_eq!(run.torn_line.is_some(), !tail.is_empty(), "torn tail {tail:?}");
+    let plots = dir.path().join("plots");
+    let out = common::x2c().arg("plot").arg(&rec).arg("--out").arg(&plots).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert_eq!(err.contains("is a torn last row"), !tail.is_empty(), "{err}");
     // whole rows only, and the sim clock never ran ahead of the wall clock; that the record is
     // flushed every half second (so a kill loses at most that) is checked on a manual clock in
     // tests/session.rs, where a loaded machine cannot move it

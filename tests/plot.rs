@@ -90,3 +90,24 @@ fn bad_plot_inputs() {
     let o = x2c().arg("plot").arg(&bad).args(["--size", "10x10"]).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn a_torn_last_row_is_left_out_with_a_warning() {
+    // what a writer killed in mid-row leaves: whole rows, then part of one without its newline
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("run.csv");
+    let o = x2c().args(["run", "--duration", "2", "--out"]).arg(&p).output().unwrap();
+    assert!(o.status.success());
+    let text = std::fs::read_to_string(&p).unwrap();
+    let rows = text.lines().count() - 1;
+    let last = text[..text.len() - 1].rfind('\n').unwrap();
+    let torn = &text[..last + 1 + (text.len() - last) / 2];
+    std::fs::write(&p, torn).unwrap();
+    let run = x2c::io::sink::plot::read_run(&p).unwrap();
+    assert_eq!(run.columns["t_s"].len(), rows - 1);
+    assert_eq!(run.torn_line, Some(rows as u64 + 1));
+    let o = x2c().arg("plot").arg(&p).arg("--out").arg(tmp.path().join("plots")).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains(&format!("line {} is a torn last row", rows + 1)), "{err}");
+}

@@ -185,7 +185,12 @@ pub fn run(a: PerfArgs) -> Result<u8> {
         for (i, c) in COLUMNS.iter().enumerate() {
             columns.insert(c.to_string(), rows.iter().map(|r| r[i]).collect::<Vec<f64>>());
         }
-        let run = RunData { name: ac.name.clone(), columns, headers: COLUMNS.iter().map(|c| c.to_string()).collect() };
+        let run = RunData {
+            name: ac.name.clone(),
+            columns,
+            headers: COLUMNS.iter().map(|c| c.to_string()).collect(),
+            torn_line: None,
+        };
         let s = |c: &'static str, l: &'static str, k: f64| Series { column: c.into(), label: l.into(), scale: k };
         let figures = [
             Figure {

@@ -83,6 +83,11 @@ pub fn run(a: PlotArgs) -> Result<u8> {
         return polar(pkg, &a, size);
     }
     let runs = a.runs.iter().map(|p| read_run(p)).collect::<Result<Vec<_>, _>>()?;
+    for (p, r) in a.runs.iter().zip(&runs) {
+        if let Some(line) = r.torn_line {
+            eprintln!("warning: {}: line {line} is a torn last row (its writer was killed), left out", p.display());
+        }
+    }
     let figures = match a.set {
         SetArg::Thesis => thesis_set(),
         SetArg::All => all_set(),

@@ -66,6 +66,22 @@ impl Csv {
         Ok(Csv { headers, rows })
     }
 
+    /// Parses a record that x2c wrote row by row, each row ending in a newline. A last line
+    /// without its newline is a row torn by a writer killed in mid-write (a SIGKILL can cut a
+    /// write to a file short); it is left out, and its line is returned so that the reader can
+    /// say so. Every whole row must still be whole.
+    pub fn parse_record(text: &str) -> Result<(Csv, Option<u64>), CsvError> {
+        if text.is_empty() || text.ends_with('\n') {
+            return Ok((Csv::parse(text)?, None));
+        }
+        let Some(cut) = text.rfind('\n') else {
+            return Err(CsvError { line: Some(1), column: None, message: "no whole header line".into() });
+        };
+        let whole = &text[..=cut];
+        let torn = whole.bytes().filter(|&b| b == b'\n').count() as u64 + 1;
+        Ok((Csv::parse(whole)?, Some(torn)))
+    }
+
     /// The column names.
     pub fn headers(&self) -> &[String] {
         &self.headers
@@ -164,5 +180,20 @@ mod tests {
         let c = Csv::parse("t_s\n0\n0\n").unwrap();
         assert_eq!(c.increasing(0).unwrap_err().line, Some(3));
         assert!(c.require("x", "the mapping names it").unwrap_err().to_string().contains("no column `x`"));
+    }
+
+    #[test]
+    fn a_record_drops_only_its_torn_last_line() {
+        let (c, torn) = Csv::parse_record("t_s,x\n0,1\n1,2\n").unwrap();
+        assert_eq!((c.len(), torn), (2, None));
+        // torn inside the last cell: every cell is there, but the row has no newline
+        let (c, torn) = Csv::parse_record("t_s,x\n0,1\n1,2.2").unwrap();
+        assert_eq!((c.len(), torn), (1, Some(3)));
+        assert_eq!(c.column(1).unwrap(), vec![1.0]);
+        let (c, torn) = Csv::parse_record("t_s,x\n0,1\n1,").unwrap();
+        assert_eq!((c.len(), torn), (1, Some(3)));
+        // a short row that has its newline is an error, not a tear
+        assert_eq!(Csv::parse_record("t_s,x\n0\n1,2").unwrap_err().line, Some(2));
+        assert_eq!(Csv::parse_record("t_s,x").unwrap_err().message, "no whole header line");
     }
 }

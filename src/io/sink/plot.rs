@@ -41,20 +41,23 @@ pub struct RunData {
     pub columns: HashMap<String, Vec<f64>>,
     /// The column names in the file's order.
     pub headers: Vec<String>,
+    /// The line of a torn last row that was left out (a writer killed in mid-row).
+    pub torn_line: Option<u64>,
 }
 
-/// Reads a CSV written by `x2c run`.
+/// Reads a CSV written by `x2c run` or `x2c fly`; a torn last row (see
+/// [`Csv::parse_record`]) is left out and named in [`RunData::torn_line`].
 pub fn read_run(path: &Path) -> Result<RunData, PlotError> {
     let e = |m: String| PlotError(format!("{}: {m}", path.display()));
     let text = std::fs::read_to_string(path).map_err(|x| e(x.to_string()))?;
-    let csv = Csv::parse(&text).map_err(|x| e(x.to_string()))?;
+    let (csv, torn_line) = Csv::parse_record(&text).map_err(|x| e(x.to_string()))?;
     csv.require("t_s", "not an `x2c run` CSV").map_err(|x| e(x.to_string()))?;
     let mut columns = HashMap::new();
     for (i, h) in csv.headers().iter().enumerate() {
         columns.insert(h.clone(), csv.column(i).map_err(|x| e(x.to_string()))?);
     }
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    Ok(RunData { name, columns, headers: csv.headers().to_vec() })
+    Ok(RunData { name, columns, headers: csv.headers().to_vec(), torn_line })
 }
 
 /// A series: the column, its legend label and a scale factor.
