@@ -109,6 +109,12 @@ fn bad_input_exits_2_with_the_location() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("elevator-doublet"));
+    // a JSBSim rate the exported SAS cannot hold over x2c's 120 Hz step: nothing written
+    let out = tmp.path().join("jsbsim");
+    let o = x2c().args(["export", "jsbsim", "--fdm-rate-hz", "1000", "--out"]).arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--fdm-rate-hz 1000: give a whole multiple"));
+    assert!(!out.exists());
 }
 
 #[test]

@@ -4,7 +4,8 @@
 //! manoeuvre through the exported +-180 deg tables, and `x2c propeller` on the APC 18x8E file in
 //! JSBSim's wheel, and an electric X-2C-like aircraft (brushless motor and propeller) through
 //! throttle steps, and a 1-cosine gust (JSBSim's cosine gust) and Dryden turbulence (JSBSim's
-//! Milspec): tests/jsbsim/run.sh and crosscheck.py, which state the bounds.
+//! Milspec), and `x2c run --sas` against the exported SAS in JSBSim's flight control system:
+//! tests/jsbsim/run.sh and crosscheck.py, which state the bounds.
 //! Needs python3 and PyPI; without them the test is skipped with a notice, except under
 //! CI=true, where it fails.
 
@@ -41,6 +42,7 @@ fn exported_aircraft_flies_the_same_in_jsbsim() {
     // switches), and the APC 18x8E propeller read from JSBSim's wheel (table and thrust, and its
     // thrust falling with J), and the electric aircraft's throttle steps (rpm, thrust, V, h and
     // the motor current), the 1-cosine gust (its profile, and V, h, theta and q through it) and
-    // the Milspec turbulence's sigma_u, sigma_v and sigma_w
-    assert_eq!(so.matches(" ok").count(), 42 + 14 + 12 + 13 + 2 + 5 + 5 + 3, "{so}");
+    // the Milspec turbulence's sigma_u, sigma_v and sigma_w, and the SAS's closed loop (7
+    // channels x 2 manoeuvres)
+    assert_eq!(so.matches(" ok").count(), 42 + 14 + 12 + 13 + 2 + 5 + 5 + 3 + 14, "{so}");
 }

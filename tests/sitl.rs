@@ -1,4 +1,4 @@
-//! ArduPilot SITL's JSON back-end (issue 17, in progress): a client written from ArduPilot's
+//! ArduPilot SITL's JSON back-end and PX4's MAVLink HIL: a client written from ArduPilot's
 //! documented packet format (`<HHI16H`, magic 18458, little-endian) drives the handler.
 
 use x2c::peers::ardupilot::{ServoPacket, encode};
@@ -16,6 +16,12 @@ fn packet(frame: u32, rate: u16, pwm4: [u16; 4]) -> Vec<u8> {
     encode(&ServoPacket { frame_rate_hz: rate, frame_count: frame, pwm_us, channels: 16 })
 }
 
+/// Ideal sensors over the embedded aircraft's origin: ArduPilot is sent the truth.
+fn ideal() -> x2c::sim::sensors::Sensors {
+    let origin = x2c::geodetic::FlatEarthOrigin { lat_rad: 0.0, lon_rad: 0.0, alt_m: 0.0, heading_rad: 0.0 };
+    x2c::sim::sensors::Sensors::new(x2c::sim::sensors::SensorSpec::ideal([0.21, 0.015, 0.42]), origin, 0.0)
+}
+
 fn json(line: &str) -> serde_json::Value {
     assert!(line.starts_with('\n') && line.ends_with('\n'), "{line:?}");
     serde_json::from_str(line.trim()).unwrap()
@@ -26,7 +32,7 @@ fn replies_step_in_lockstep_with_the_required_keys() {
     let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
     let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
     let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
-    let mut ap = ArduPilot::new(&ac, cfg, start.clone(), ServoMap::ardupilot_default());
+    let mut ap = ArduPilot::new(&ac, cfg, start.clone(), ServoMap::ardupilot_default(), ideal());
     let rate = 400u16;
     let mut first = None;
     for k in 0..50u32 {
@@ -60,7 +66,7 @@ fn level_trim_reads_the_specific_force_of_gravity() {
     let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
     let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
     let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
-    let mut ap = ArduPilot::new(&ac, cfg, start.clone(), ServoMap::default());
+    let mut ap = ArduPilot::new(&ac, cfg, start.clone(), ServoMap::default(), ideal());
     // no servos mapped: the trim's controls hold
     let v = json(&ap.handle(&packet(0, 120, [0; 4]), &mut NoSink).reply.unwrap());
     let a: Vec<f64> = v["imu"]["accel_body"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
@@ -86,7 +92,7 @@ fn an_aileron_pulse_flies_the_same_physics_as_a_run() {
     let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
     let servos = ServoMap::ardupilot_default();
     let pwm = [1700u16, 1480, 1600, 1510];
-    let mut ap = ArduPilot::new(&ac, cfg, start.clone(), servos.clone());
+    let mut ap = ArduPilot::new(&ac, cfg, start.clone(), servos.clone(), ideal());
     // the same commands, scripted
     let mut padded = [0u16; 16];
     padded[..4].copy_from_slice(&pwm);
@@ -110,7 +116,7 @@ fn bad_datagrams_warn_once_and_do_not_step() {
     let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
     let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
     let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
-    let mut ap = ArduPilot::new(&ac, cfg, start, ServoMap::ardupilot_default());
+    let mut ap = ArduPilot::new(&ac, cfg, start, ServoMap::ardupilot_default(), ideal());
     let h = ap.handle(&[1, 2, 3], &mut NoSink);
     assert!(h.reply.is_none() && h.warning.unwrap().contains("datagram"));
     assert!(ap.handle(&[1, 2, 3], &mut NoSink).warning.is_none(), "the same warning once");
@@ -298,4 +304,80 @@ fn a_px4_that_disconnects_gets_one_warning() {
     assert!(o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(err.matches("PX4 disconnected").count(), 1, "{err}");
+}
+
+#[test]
+fn ardupilot_sensors_add_their_noise_and_bias_seeded_and_the_airspeed_is_equivalent() {
+    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
+    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
+    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let origin = x2c::geodetic::FlatEarthOrigin { lat_rad: 0.0, lon_rad: 0.0, alt_m: 0.0, heading_rad: 0.0 };
+    let mut spec = x2c::sim::sensors::SensorSpec::ideal([0.21, 0.015, 0.42]);
+    let (bias, sigma) = (0.01, 0.02);
+    spec.imu = Some(x2c::sim::sensors::ImuSpec {
+        gyro_bias_rps: [bias, 0.0, 0.0],
+        gyro_noise_rps: sigma,
+        ..Default::default()
+    });
+    let noisy = |seed: u64| {
+        let s = x2c::sim::sensors::SensorSpec { seed, ..spec };
+        ArduPilot::new(&ac, cfg, start.clone(), ServoMap::default(), x2c::sim::sensors::Sensors::new(s, origin, 0.0))
+    };
+    let (mut ap, mut truth) = (noisy(7), ArduPilot::new(&ac, cfg, start.clone(), ServoMap::default(), ideal()));
+    let n = 2000u32;
+    let mut err = Vec::new();
+    let mut lines = Vec::new();
+    for k in 0..n {
+        let a = ap.handle(&packet(k, 120, [0; 4]), &mut NoSink).reply.unwrap();
+        let b = json(&truth.handle(&packet(k, 120, [0; 4]), &mut NoSink).reply.unwrap());
+        let v = json(&a);
+        err.push(v["imu"]["gyro"][0].as_f64().unwrap() - b["imu"]["gyro"][0].as_f64().unwrap());
+        // the noise is the IMU's: the flight and the accelerometer are untouched
+        assert_eq!(v["position"], b["position"]);
+        assert_eq!(v["imu"]["accel_body"], b["imu"]["accel_body"]);
+        lines.push(a);
+        if k == 0 {
+            // ArduPilot's `airspeed` is an equivalent airspeed: TAS sqrt(rho / rho0)
+            let s = truth.session().unwrap().sample();
+            let eas = s.air.tas_mps * (s.air.air.density_kg_m3 / 1.225).sqrt();
+            assert!((b["airspeed"].as_f64().unwrap() - eas).abs() < 1e-9, "{} vs {eas}", b["airspeed"]);
+            assert!(eas < s.air.tas_mps - 0.01, "at 500 ft the EAS is below the TAS");
+        }
+    }
+    let mean = err.iter().sum::<f64>() / f64::from(n);
+    let sd = (err.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / f64::from(n - 1)).sqrt();
+    // 2000 samples: the mean's standard error is sigma/45, the sd's sigma/63
+    assert!((mean - bias).abs() < 4.0 * sigma / 45.0, "bias {mean} vs {bias}");
+    assert!((sd - sigma).abs() < 4.0 * sigma / 63.0, "noise {sd} vs {sigma}");
+    // a restarted SITL starts the noise again; the same seed gives the same bytes, another not
+    let again = ap.handle(&packet(0, 120, [0; 4]), &mut NoSink).reply.unwrap();
+    assert_eq!(again, lines[0]);
+    let mut other = noisy(8);
+    assert_ne!(other.handle(&packet(0, 120, [0; 4]), &mut NoSink).reply.unwrap(), lines[0]);
+    let mut same = noisy(7);
+    for (k, l) in lines.iter().enumerate().take(50) {
+        assert_eq!(&same.handle(&packet(k as u32, 120, [0; 4]), &mut NoSink).reply.unwrap(), l);
+    }
+}
+
+#[test]
+fn bad_sensor_flags_are_refused() {
+    for (flags, want) in [
+        (&["--gyro-noise-dps", "-1"][..], "--gyro-noise-dps -1: a noise is a finite sigma >= 0"),
+        (&["--gps-rate-hz", "0"][..], "--gps-rate-hz 0: must be in 1..50"),
+        (&["--gyro-bias-dps", "1,2"][..], "--gyro-bias-dps takes three finite numbers"),
+        (&["--gps-noise-m", "1"][..], "--gps-noise-m takes two numbers"),
+        (&["--mag-ned-gauss", "0.2,nan,0.4"][..], "--mag-ned-gauss takes three finite numbers"),
+    ] {
+        for ap in ["ardupilot", "px4"] {
+            let o = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
+                .args(["sitl", ap, "--listen", "127.0.0.1:0"])
+                .args(flags)
+                .output()
+                .unwrap();
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(2), "{ap} {flags:?}: {err}");
+            assert!(err.contains(want), "{ap} {flags:?}: {err}");
+        }
+    }
 }

@@ -45,6 +45,11 @@ struct JsbsimArgs {
     /// FlightGear model shown for the aircraft.
     #[arg(long, default_value = "Aircraft/ufo/Models/ufo.xml")]
     fg_model: String,
+    /// The rate JSBSim will run the aircraft at [Hz], a multiple of x2c's 120 Hz loop: the
+    /// exported SAS (a package's [sas], off until fcs/x2c/sas-on is 1) then samples and holds
+    /// over x2c's step, every N-th JSBSim frame. FlightGear's JSBSim runs at 120 Hz.
+    #[arg(long, default_value_t = 120.0, value_name = "HZ")]
+    fdm_rate_hz: f64,
     /// Overwrite existing files.
     #[arg(long)]
     force: bool,
@@ -52,6 +57,13 @@ struct JsbsimArgs {
 
 pub fn run(a: ExportArgs) -> Result<u8> {
     let Format::Jsbsim(a) = a.format;
+    let Some(sas_execrate) = x2c::peers::jsbsim::sas_execrate(a.fdm_rate_hz) else {
+        bail!(
+            "--fdm-rate-hz {}: give a whole multiple of x2c's {} Hz loop (120, 240, ... 2400), which the exported SAS holds over",
+            a.fdm_rate_hz,
+            x2c::peers::jsbsim::LOOP_RATE_HZ
+        );
+    };
     let pkg = super::load_package(a.package.package.as_deref())?;
     let ac = super::load_aircraft(&pkg)?;
     if !ac.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') || ac.name.is_empty() {
@@ -66,7 +78,7 @@ pub fn run(a: ExportArgs) -> Result<u8> {
         super::guard_overwrite(p, a.force)?;
     }
     std::fs::create_dir_all(&dir)?;
-    let opt = ExportOptions { flat_earth: a.flat_earth, ..ExportOptions::default() };
+    let opt = ExportOptions { flat_earth: a.flat_earth, sas_execrate, ..ExportOptions::default() };
     write_file_atomic(&fdm, &aircraft_xml(&ac, &opt))?;
     write_file_atomic(&set, &set_xml(&ac, &a.fg_model))?;
     println!("Wrote {} and {}", fdm.display(), set.display());

@@ -38,15 +38,6 @@ pub struct SitlArgs {
     /// PX4: the sensor (and physics) rate (Hz), PX4's IMU rate.
     #[arg(long, default_value_t = 250.0)]
     rate_hz: f64,
-    /// PX4: the Earth's magnetic field, north,east,down (gauss).
-    #[arg(
-        long,
-        value_name = "N,E,D",
-        value_delimiter = ',',
-        allow_negative_numbers = true,
-        default_value = "0.21,0.015,0.42"
-    )]
-    mag_ned_gauss: Vec<f64>,
     /// Start parked on the runway (the default for an aircraft with landing gear) or trimmed
     /// in the air (at --tas-kts/--alt-ft, default the package's initial conditions).
     #[arg(long, value_enum)]
@@ -68,9 +59,96 @@ pub struct SitlArgs {
     #[arg(long)]
     force: bool,
     #[command(flatten)]
+    sensors: SensorArgs,
+    #[command(flatten)]
     condition: super::ConditionArgs,
     #[command(flatten)]
     env: super::EnvArgs,
+}
+
+/// x2c's sensor models (docs/sitl.md), ideal unless given: ArduPilot's SITL adds its own noise
+/// (its SIM_ parameters) to what it is sent, so for ArduPilot leave them at zero unless testing
+/// x2c's. ArduPilot is sent the IMU and the airspeed through them; PX4 every sensor.
+#[derive(Debug, clap::Args)]
+#[command(next_help_heading = "Sensors")]
+struct SensorArgs {
+    /// Gyro white noise per sample, 1 sigma (deg/s).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_name = "DPS")]
+    gyro_noise_dps: f64,
+    /// Gyro bias about x,y,z (deg/s).
+    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', allow_negative_numbers = true, default_value = "0,0,0")]
+    gyro_bias_dps: Vec<f64>,
+    /// Accelerometer white noise per sample, 1 sigma (m/s^2).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_name = "MPS2")]
+    accel_noise_mps2: f64,
+    /// Accelerometer bias along x,y,z (m/s^2).
+    #[arg(long, value_name = "X,Y,Z", value_delimiter = ',', allow_negative_numbers = true, default_value = "0,0,0")]
+    accel_bias_mps2: Vec<f64>,
+    /// Barometer noise, 1 sigma (Pa; 1 Pa is about 8 cm of height).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_name = "PA")]
+    baro_noise_pa: f64,
+    /// Pitot-static differential pressure noise, 1 sigma (Pa).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_name = "PA")]
+    pitot_noise_pa: f64,
+    /// GPS fixes per second (PX4's HIL_GPS; a real receiver gives 5 to 10).
+    #[arg(long, default_value_t = 10.0, value_name = "HZ")]
+    gps_rate_hz: f64,
+    /// GPS position noise, horizontal and vertical, 1 sigma (m); also the accuracy it reports.
+    #[arg(long, value_name = "H,V", value_delimiter = ',', allow_negative_numbers = true, default_value = "0,0")]
+    gps_noise_m: Vec<f64>,
+    /// GPS velocity noise, 1 sigma (m/s).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_name = "MPS")]
+    gps_velocity_noise_mps: f64,
+    /// The Earth's magnetic field, north,east,down (gauss); the default is about Phoenix's.
+    #[arg(
+        long,
+        value_name = "N,E,D",
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        default_value = "0.21,0.015,0.42"
+    )]
+    mag_ned_gauss: Vec<f64>,
+    /// The sensor noise's seed: the same seed gives the same readings on every machine.
+    #[arg(long, default_value_t = 1)]
+    sensor_seed: u64,
+}
+
+impl SensorArgs {
+    /// The sensor models, or what is wrong with a flag.
+    fn spec(&self) -> Result<x2c::sim::sensors::SensorSpec> {
+        use x2c::sim::sensors::{GpsSpec, ImuSpec, SensorSpec};
+        let three = |v: &[f64], flag: &str| -> Result<[f64; 3]> {
+            match v {
+                [a, b, c] if v.iter().all(|x| x.is_finite()) => Ok([*a, *b, *c]),
+                _ => bail!("{flag} takes three finite numbers separated by commas"),
+            }
+        };
+        let sigma = |x: f64, flag: &str| -> Result<f64> {
+            if x.is_finite() && x >= 0.0 { Ok(x) } else { bail!("{flag} {x}: a noise is a finite sigma >= 0") }
+        };
+        let [h, v] = self.gps_noise_m[..] else { bail!("--gps-noise-m takes two numbers: horizontal,vertical") };
+        if !(self.gps_rate_hz >= 1.0 && self.gps_rate_hz <= 50.0) {
+            bail!("--gps-rate-hz {}: must be in 1..50", self.gps_rate_hz);
+        }
+        Ok(SensorSpec {
+            imu: Some(ImuSpec {
+                gyro_bias_rps: three(&self.gyro_bias_dps, "--gyro-bias-dps")?.map(f64::to_radians),
+                gyro_noise_rps: sigma(self.gyro_noise_dps, "--gyro-noise-dps")?.to_radians(),
+                accel_bias_mps2: three(&self.accel_bias_mps2, "--accel-bias-mps2")?,
+                accel_noise_mps2: sigma(self.accel_noise_mps2, "--accel-noise-mps2")?,
+            }),
+            baro_noise_pa: Some(sigma(self.baro_noise_pa, "--baro-noise-pa")?),
+            pitot_noise_pa: Some(sigma(self.pitot_noise_pa, "--pitot-noise-pa")?),
+            gps: Some(GpsSpec {
+                rate_hz: self.gps_rate_hz,
+                horizontal_noise_m: sigma(h, "--gps-noise-m")?,
+                vertical_noise_m: sigma(v, "--gps-noise-m")?,
+                velocity_noise_mps: sigma(self.gps_velocity_noise_mps, "--gps-velocity-noise-mps")?,
+            }),
+            mag_field_ned_gauss: Some(three(&self.mag_ned_gauss, "--mag-ned-gauss")?),
+            seed: self.sensor_seed,
+        })
+    }
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -101,8 +179,15 @@ pub fn run(a: SitlArgs) -> Result<u8> {
         None => StartKind::Runway,
     };
     let start = start_point(&ac, &cfg, kind, None, &a.condition.condition(), None)?;
+    let origin = x2c::geodetic::FlatEarthOrigin {
+        lat_rad: ac.initial.lat_lon_rad[0],
+        lon_rad: ac.initial.lat_lon_rad[1],
+        alt_m: 0.0,
+        heading_rad: ac.initial.frame_heading_rad,
+    };
+    let sensors = x2c::sim::sensors::Sensors::new(a.sensors.spec()?, origin, cfg.env.delta_t_k);
     if let AutopilotArg::Px4 = a.autopilot {
-        return px4(&a, &ac, cfg, start);
+        return px4(&a, &ac, cfg, start, sensors);
     }
     let listen = a.listen.unwrap_or(std::net::SocketAddr::from(([127, 0, 0, 1], 9002)));
     let socket = std::net::UdpSocket::bind(listen).with_context(|| format!("cannot listen on {listen}"))?;
@@ -135,7 +220,7 @@ pub fn run(a: SitlArgs) -> Result<u8> {
         }
         None => None,
     };
-    let mut ap = ArduPilot::new(&ac, cfg, start, ac.servos.clone());
+    let mut ap = ArduPilot::new(&ac, cfg, start, ac.servos.clone(), sensors);
     let served = {
         let mut sinks = Sinks::new()
             .with_opt(recorder.as_mut().map(|r| r as &mut dyn Sink))
@@ -160,23 +245,12 @@ fn px4(
     ac: &x2c::sim::aircraft::Aircraft,
     mut cfg: SimConfig,
     start: x2c::session::StartPoint,
+    sensors: x2c::sim::sensors::Sensors,
 ) -> Result<u8> {
-    use x2c::sim::sensors::{SensorSpec, Sensors};
     if !(a.rate_hz >= 50.0 && a.rate_hz <= 2000.0) {
         bail!("--rate-hz {}: must be in 50..2000", a.rate_hz);
     }
-    let [n, e, d] = a.mag_ned_gauss[..] else { bail!("--mag-ned-gauss takes three numbers: north,east,down") };
-    if ![n, e, d].iter().all(|x| x.is_finite()) {
-        bail!("--mag-ned-gauss must be finite");
-    }
     cfg.dt_s = 1.0 / a.rate_hz;
-    let origin = x2c::geodetic::FlatEarthOrigin {
-        lat_rad: ac.initial.lat_lon_rad[0],
-        lon_rad: ac.initial.lat_lon_rad[1],
-        alt_m: 0.0,
-        heading_rad: ac.initial.frame_heading_rad,
-    };
-    let sensors = Sensors::new(SensorSpec::ideal([n, e, d]), origin, cfg.env.delta_t_k);
     let listen = a.listen.unwrap_or(std::net::SocketAddr::from(([127, 0, 0, 1], 4560)));
     let listener = std::net::TcpListener::bind(listen).with_context(|| format!("cannot listen on {listen}"))?;
     println!(

@@ -10,6 +10,7 @@ use crate::peers::ardupilot::{Battery, Imu, Lockstep, PacketError, Reply, ServoP
 use crate::pilot::Notice;
 use crate::sim::aircraft::{Aircraft, Controls};
 use crate::sim::engine::{Sim, SimConfig};
+use crate::sim::sensors::{Readings, Sensors};
 use crate::sim::servos::ServoMap;
 use crate::sim::state::dcm_ned_to_body;
 use std::cell::Cell;
@@ -58,15 +59,26 @@ pub struct ArduPilot<'a> {
     last_reply: Option<String>,
     warned: Vec<String>,
     crashed: bool,
+    sensors_at_start: Sensors,
+    sensors: Sensors,
 }
 
 impl<'a> ArduPilot<'a> {
     /// A back-end that flies `aircraft` from `start` with `config` (its dt is replaced by
-    /// 1/frame_rate of the packets), the servos mapped by `servos`.
-    pub fn new(aircraft: &'a Aircraft, config: SimConfig, start: StartPoint, servos: ServoMap) -> ArduPilot<'a> {
+    /// 1/frame_rate of the packets), the servos mapped by `servos`, its IMU and airspeed read
+    /// through `sensors` (started again with the flight).
+    pub fn new(
+        aircraft: &'a Aircraft,
+        config: SimConfig,
+        start: StartPoint,
+        servos: ServoMap,
+        sensors: Sensors,
+    ) -> ArduPilot<'a> {
         ArduPilot {
             aircraft,
             config,
+            sensors_at_start: sensors.clone(),
+            sensors,
             commanded: Rc::new(Cell::new(start.controls)),
             start,
             servos,
@@ -101,6 +113,7 @@ impl<'a> ArduPilot<'a> {
         self.session = Some(Session::new(self.aircraft, cfg, self.start.clone(), Box::new(driver)));
         self.frame_rate_hz = frame_rate_hz;
         self.crashed = false;
+        self.sensors = self.sensors_at_start.clone();
     }
 
     /// Handles one datagram from SITL; `sinks` hear the samples and events of the flight.
@@ -160,7 +173,7 @@ impl<'a> ArduPilot<'a> {
             out.stopped = Some(stop);
             self.crashed = true;
         }
-        let reply = reply_of(session, self.aircraft);
+        let reply = reply_of(session, self.aircraft, &self.sensors.read(&session.sample()));
         match reply.to_line() {
             Ok(line) => {
                 self.last_reply = Some(line.clone());
@@ -173,22 +186,28 @@ impl<'a> ArduPilot<'a> {
     }
 }
 
-/// The JSON reply of the flight's present instant.
-pub fn reply_of(session: &Session<'_>, ac: &Aircraft) -> Reply {
+/// The JSON reply of the flight's present instant: the IMU and the airspeed from the sensors'
+/// `readings` (the truth where a sensor is off), the rest true. ArduPilot takes the airspeed as
+/// an equivalent airspeed (SIM_Aircraft.h's `airspeed`, "EAS"): the pitot's indicated airspeed,
+/// which is the EAS for x2c's incompressible pitot (sqrt(2 qbar / rho0) where it is off).
+pub fn reply_of(session: &Session<'_>, ac: &Aircraft, readings: &Readings) -> Reply {
     let s = session.sample();
     let c = dcm_ned_to_body(&s.state.quat);
     let v_ned = c.transpose() * s.state.vel_body_mps;
     let q = s.state.quat;
+    let w = s.state.omega_body_rps;
+    let f = s.specific_force_mps2;
+    let eas = (2.0 * s.air.qbar_pa / crate::sim::sensors::RHO0_KG_M3).sqrt();
     Reply {
         timestamp: s.t_s,
         imu: Imu {
-            gyro: [s.state.omega_body_rps.x, s.state.omega_body_rps.y, s.state.omega_body_rps.z],
-            accel_body: [s.specific_force_mps2.x, s.specific_force_mps2.y, s.specific_force_mps2.z],
+            gyro: readings.gyro_rps.unwrap_or([w.x, w.y, w.z]),
+            accel_body: readings.accel_mps2.unwrap_or([f.x, f.y, f.z]),
         },
         position: [s.state.pos_ned_m.x, s.state.pos_ned_m.y, s.state.pos_ned_m.z],
         velocity: [v_ned.x, v_ned.y, v_ned.z],
         quaternion: [q[0], q[1], q[2], q[3]],
-        airspeed: s.air.tas_mps,
+        airspeed: readings.pitot.map_or(eas, |p| p[1]),
         rng_1: (!ac.ground.contacts.is_empty()).then_some(s.agl_m),
         battery: (s.power.battery_v > 0.0)
             .then_some(Battery { voltage: s.power.battery_v, current: s.power.current_a }),
@@ -255,7 +274,7 @@ pub struct Px4<'a> {
     aircraft: &'a Aircraft,
     session: Session<'a>,
     commanded: Rc<Cell<Controls>>,
-    sensors: crate::sim::sensors::Sensors,
+    sensors: Sensors,
     /// PX4 has sent controls: lockstep from now on.
     pub lockstep: bool,
     last_fix: Option<crate::sim::sensors::GpsFix>,
@@ -264,12 +283,7 @@ pub struct Px4<'a> {
 impl<'a> Px4<'a> {
     /// A flight of `aircraft` from `start` stepped by `config.dt_s` (PX4's IMU step, 4 ms at
     /// 250 Hz), sensed by `sensors`.
-    pub fn new(
-        aircraft: &'a Aircraft,
-        config: SimConfig,
-        start: StartPoint,
-        sensors: crate::sim::sensors::Sensors,
-    ) -> Px4<'a> {
+    pub fn new(aircraft: &'a Aircraft, config: SimConfig, start: StartPoint, sensors: Sensors) -> Px4<'a> {
         let commanded = Rc::new(Cell::new(start.controls));
         let driver = Commanded { controls: commanded.clone() };
         let session = Session::new(aircraft, config, start, Box::new(driver));

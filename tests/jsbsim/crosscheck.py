@@ -42,6 +42,11 @@ height stay those of the x2c record (`x2c turbulence` at the same settings): sig
 and sigma_w each within 15 % over 4000 s. The differences in JSBSim's scaling (its altitude above sea level, first-order v and
 w filters, forward Euler) are printed with the figures.
 
+The SAS (x2c_sas, a copy of the X-2C with its [sas]): `x2c run --sas` through both doublets,
+JSBSim with the exported SAS channel on (fcs/x2c/sas-on = 1, run every 20th 1/2400 s frame, so
+that it samples at x2c's 120 Hz and holds between) and only the pilot's part of x2c's surfaces:
+JSBSim closes the loop on its own state. V, h, theta, phi, p, q, r as above.
+
 The same for a copy with 3 deg of stall hysteresis (x2c_hyst: JSBSim's <hysteresis_limits> and
 2-D tables on aero/stall-hyst-norm), and its separation and reattachment times within two x2c
 steps of JSBSim's.
@@ -207,6 +212,8 @@ def main():
         failed |= gust_crosscheck(exe, work)
     if not only or "turbulence" in only:
         failed |= turbulence_check(exe, work)
+    if not only or "sas" in only:
+        failed |= sas_crosscheck(exe, work)
     if not only or "stall" in only:
         failed |= stall_crosscheck(exe, work, "x2c_thesis", [thesis_package(work)])
         failed |= stall_crosscheck(exe, work, "x2c_hyst", [hysteresis_package(work)])
@@ -268,7 +275,7 @@ def channel(ch, mine, ref, note=""):
     return not ok
 
 
-def fly_jsbsim(root, name, rows, lim, terrain_ft, record, thrust_lag_start, dt_jsbsim, spin_up_s=0.0, after_first=None, before_step=None):
+def fly_jsbsim(root, name, rows, lim, terrain_ft, record, thrust_lag_start, dt_jsbsim, spin_up_s=0.0, after_first=None, before_step=None, properties=None):
     """Flies the exported aircraft in JSBSim from x2c's first row with x2c's recorded controls
     (surfaces, throttle and brakes), on ground at `terrain_ft`, the thrust lag starting from
     `thrust_lag_start` (the thrust as a fraction of the maximum); calls record(fdm) at each of
@@ -278,7 +285,7 @@ def fly_jsbsim(root, name, rows, lim, terrain_ft, record, thrust_lag_start, dt_j
     step its throttle is set (before the airframe's next step), so its throttle is set on time,
     not one step early. `after_first(fdm)`, when given, is called after the first JSBSim step
     following each of x2c's instants but the last (what JSBSim computed there from that
-    instant's state and controls)."""
+    instant's state and controls). `properties` are set before `run_ic`."""
     dt_x = rows[1]["t_s"] - rows[0]["t_s"]
     sub = round(dt_x / dt_jsbsim)
     fdm = jsbsim.FGFDMExec(str(root))
@@ -311,6 +318,8 @@ def fly_jsbsim(root, name, rows, lim, terrain_ft, record, thrust_lag_start, dt_j
             fdm[f"fcs/{side}-brake-cmd-norm"] = row["brake"]
 
     command(r0)
+    for k, v in (properties or {}).items():
+        fdm[k] = v
     fdm["fcs/x2c/throttle-initial"] = thrust_lag_start
     if spin_up_s > 0.0:
         for p in INTEGRATORS:
@@ -586,6 +595,68 @@ def gust_crosscheck(exe, work):
     print(f"{name} through the 1-cosine gust: {len(rows)} samples, JSBSim dt {dt_j:.6f} s, x2c's total wind")
     for ch, col in [("V_kts", "tas_kts"), ("h_ft", "alt_ft"), ("theta_deg", "theta_deg"), ("q_dps", "q_dps")]:
         failed |= channel(ch, [g[ch] for g in got], [r[col] for r in rows])
+    return failed
+
+
+def sas_gains(xml):
+    """The exported SAS's gains (rad per rad or rad/s), read from its channel."""
+    def gain(name, prop):
+        m = re.search(r'<fcs_function name="fcs/x2c/sas-%s-rad">.*?<value>([^<]+)</value><property>%s</property>' % (name, re.escape(prop)), xml, re.S)
+        return float(m.group(1))
+    return {
+        "k_q": gain("elevator", "velocities/q-rad_sec"),
+        "k_phi": gain("aileron", "attitude/phi-rad"),
+        "k_p": gain("aileron", "velocities/p-rad_sec"),
+        "k_r": gain("rudder", "velocities/r-rad_sec"),
+    }
+
+
+def sas_crosscheck(exe, work):
+    """`x2c run --sas` against the exported SAS flown by JSBSim's own flight control system;
+    returns whether a channel failed.
+
+    The export's SAS channel (fcs/x2c/sas-on = 1) runs every 20th JSBSim frame at 2400 Hz
+    (`--fdm-rate-hz 2400`): it samples JSBSim's state at the start of each x2c step and holds
+    its output over it, as x2c's controller does. The closed loop is JSBSim's: it is fed only
+    the pilot's part of x2c's surfaces, x2c's recorded surface less its SAS term from x2c's
+    recorded rates and bank at that instant, and adds its own SAS term from its own state. The
+    pilot's deflections stay inside the limits, so JSBSim clipping the pilot's part before the
+    sum changes nothing; no rate limit binds."""
+    name = "x2c_sas"
+    pkg = package_copy(work, name, "[mass]\n", "[mass]\n")
+    root = work / f"jsbsim-{name}"
+    subprocess.run([exe, "export", "jsbsim", pkg, "--out", str(root), "--flat-earth", "--fdm-rate-hz", str(round(1.0 / DT_JSBSIM)), "--force"], check=True, stdout=subprocess.DEVNULL)
+    xml = (root / "aircraft" / name / f"{name}.xml").read_text()
+    assert '<channel name="sas" execrate="20">' in xml
+    lim = {n: limits(xml, n) for n in ["elevator", "aileron", "rudder"]}
+    k = sas_gains(xml)
+    failed = False
+    for man in MANEUVERS:
+        out = work / f"{name}-{man}-sas.csv"
+        subprocess.run([exe, "run", pkg, "--sas", "--maneuver", man, "--duration", str(DURATION_S), "--out", str(out), "--force"], check=True, stdout=subprocess.DEVNULL)
+        rows = [{c: float(v) for c, v in r.items()} for r in csv.DictReader(out.open())]
+        pilot = []
+        sas_range = {"elevator": [], "aileron": [], "rudder": []}
+        for r in rows:
+            p, q, rr, phi = (math.radians(r[c]) for c in ["p_dps", "q_dps", "r_dps", "phi_deg"])
+            term = {"elevator": k["k_q"] * q, "aileron": k["k_phi"] * phi + k["k_p"] * p, "rudder": k["k_r"] * rr}
+            pr = dict(r)
+            for n, t in term.items():
+                pr[f"{n}_deg"] = r[f"{n}_deg"] - math.degrees(t)
+                sas_range[n].append(math.degrees(t))
+                lo, hi = lim[n]
+                assert math.radians(pr[f"{n}_deg"]) >= lo and math.radians(pr[f"{n}_deg"]) <= hi, (man, n, pr[f"{n}_deg"])
+            pilot.append(pr)
+        got = []
+
+        def record(fdm):
+            got.append(flight_state(fdm))
+
+        dt_j = fly_jsbsim(root, name, pilot, lim, rows[0]["alt_ft"] - 5000.0, record, rows[0]["throttle"], DT_JSBSIM, properties={"fcs/x2c/sas-on": 1.0})
+        spans = ", ".join(f"{n} {max(v) - min(v):.3f}" for n, v in sas_range.items())
+        print(f"{name} {man} with the SAS: {len(rows)} samples, JSBSim dt {dt_j:.6f} s, the SAS terms' ranges (deg): {spans}")
+        for ch, col in [("V_kts", "tas_kts"), ("h_ft", "alt_ft"), ("theta_deg", "theta_deg"), ("phi_deg", "phi_deg"), ("p_dps", "p_dps"), ("q_dps", "q_dps"), ("r_dps", "r_dps")]:
+            failed |= channel(ch, [g[ch] for g in got], [r[col] for r in rows])
     return failed
 
 

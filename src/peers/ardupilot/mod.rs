@@ -147,7 +147,7 @@ pub struct Reply {
     pub velocity: [f64; 3],
     /// Attitude, body to NED, \[w, x, y, z\].
     pub quaternion: [f64; 4],
-    /// True airspeed \[m/s\].
+    /// Equivalent airspeed \[m/s\] (what ArduPilot's SITL takes it as).
     pub airspeed: f64,
     /// Height of the c.g. above the ground \[m\] (with ground contact).
     #[serde(skip_serializing_if = "Option::is_none")]

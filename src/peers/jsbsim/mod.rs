@@ -12,6 +12,9 @@
 //!   `fcs/rudder-cmd-norm`, with JSBSim's signs: stick forward, roll right, nose right positive)
 //!   scaled to x2c's surface angles and signs (`fcs/x2c/elevator-rad` ...), each side to its
 //!   limit; the rate limits as actuators.
+//! - The SAS (a package's `[sas]`): a channel of gains on JSBSim's rates and bank, run at x2c's
+//!   120 Hz loop (`execrate`), added to each surface after its scaling, off until
+//!   `fcs/x2c/sas-on` is 1.
 //! - Thrust: an external force along body x at the c.g., throttle x maximum (x the TAS table),
 //!   behind a first-order lag on the throttle, as x2c's thrust lag. No engine: JSBSim's trim
 //!   cannot move this throttle (trim in x2c and start from its state).
@@ -40,12 +43,26 @@ pub struct ExportOptions {
     pub flat_earth: bool,
     /// Surface gravity of the flat-earth planet \[m/s^2\].
     pub gravity_mps2: f64,
+    /// How many JSBSim frames one step of x2c's control loop spans: the SAS channel's
+    /// `execrate`, so that it samples the state and holds its output over x2c's step as x2c
+    /// does (1 runs it every frame).
+    pub sas_execrate: u32,
 }
 
 impl Default for ExportOptions {
     fn default() -> Self {
-        ExportOptions { flat_earth: false, gravity_mps2: crate::units::G0_MPS2 }
+        ExportOptions { flat_earth: false, gravity_mps2: crate::units::G0_MPS2, sas_execrate: 1 }
     }
+}
+
+/// x2c's control loop rate \[Hz\]: its default step, 1/120 s.
+pub const LOOP_RATE_HZ: f64 = 120.0;
+
+/// The SAS channel's `execrate` for JSBSim run at `fdm_rate_hz`: how many of its frames one
+/// step of x2c's 120 Hz loop spans, or `None` when the rate is not a whole multiple of it.
+pub fn sas_execrate(fdm_rate_hz: f64) -> Option<u32> {
+    let n = (fdm_rate_hz / LOOP_RATE_HZ).round();
+    ((1.0..=1.0e4).contains(&n) && (n * LOOP_RATE_HZ - fdm_rate_hz).abs() <= 1e-9 * fdm_rate_hz).then_some(n as u32)
 }
 
 /// The JSBSim property holding the value of an x2c aerodynamic variable.
@@ -254,6 +271,7 @@ fn surface_channel(
     limits: [f64; 2],
     rate: Option<f64>,
     trim: Option<&str>,
+    sas: bool,
 ) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "    <channel name=\"{name}\">");
@@ -274,16 +292,61 @@ fn surface_channel(
     let _ = writeln!(s, "        <zero_centered>true</zero_centered>");
     let _ = writeln!(s, "        <domain><min>-1</min><max>1</max></domain>");
     let _ = writeln!(s, "        <range><min>{:.17e}</min><max>{:.17e}</max></range>", limits[0], limits[1]);
-    if rate.is_none() {
+    if rate.is_none() && !sas {
         let _ = writeln!(s, "        <output>fcs/x2c/{name}-rad</output>");
     }
     let _ = writeln!(s, "      </aerosurface_scale>");
+    let mut last = format!("fcs/x2c/{name}-scaled");
+    if sas {
+        // the SAS term (x2c's angle and sign) added to the pilot's deflection, the sum within
+        // the surface's limits, as x2c clamps its command
+        let _ = writeln!(s, "      <summer name=\"fcs/x2c/{name}-augmented\">");
+        let _ = writeln!(s, "        <input>{last}</input>");
+        let _ = writeln!(s, "        <input>fcs/x2c/sas-{name}-rad</input>");
+        let _ = writeln!(s, "        <clipto><min>{:.17e}</min><max>{:.17e}</max></clipto>", limits[0], limits[1]);
+        if rate.is_none() {
+            let _ = writeln!(s, "        <output>fcs/x2c/{name}-rad</output>");
+        }
+        let _ = writeln!(s, "      </summer>");
+        last = format!("fcs/x2c/{name}-augmented");
+    }
     if let Some(r) = rate {
         let _ = writeln!(s, "      <actuator name=\"fcs/x2c/{name}-actuator\">");
-        let _ = writeln!(s, "        <input>fcs/x2c/{name}-scaled</input>");
+        let _ = writeln!(s, "        <input>{last}</input>");
         let _ = writeln!(s, "        <rate_limit>{r:.17e}</rate_limit>");
         let _ = writeln!(s, "        <output>fcs/x2c/{name}-rad</output>");
         let _ = writeln!(s, "      </actuator>");
+    }
+    let _ = writeln!(s, "    </channel>");
+    s
+}
+
+/// x2c's SAS ([`crate::sim::control::Sas`]) as a JSBSim channel: each surface's term in x2c's
+/// angle and sign, off until `fcs/x2c/sas-on` is 1. With `execrate` n it runs every n-th frame
+/// and holds its output in between; JSBSim counts from `run_ic`, which runs it once, so it
+/// samples the state at the start of each x2c step when n frames make one.
+fn sas_channel(g: &crate::sim::control::SasGains, execrate: u32) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "    <!-- x2c's SAS (the package's [sas]): de += k_q q, da += k_phi phi + k_p p, dr += k_r r, in x2c's signs -->"
+    );
+    let _ = writeln!(s, "    <property value=\"0\">fcs/x2c/sas-on</property>");
+    let rate = if execrate > 1 { format!(" execrate=\"{execrate}\"") } else { String::new() };
+    let _ = writeln!(s, "    <channel name=\"sas\"{rate}>");
+    let term = |k: f64, prop: &str| {
+        format!(
+            "<product><property>fcs/x2c/sas-on</property><value>{k:.17e}</value><property>{prop}</property></product>"
+        )
+    };
+    for (name, body) in [
+        ("elevator", term(g.k_q, "velocities/q-rad_sec")),
+        ("aileron", format!("<sum>{}{}</sum>", term(g.k_phi, "attitude/phi-rad"), term(g.k_p, "velocities/p-rad_sec"))),
+        ("rudder", term(g.k_r, "velocities/r-rad_sec")),
+    ] {
+        let _ = writeln!(s, "      <fcs_function name=\"fcs/x2c/sas-{name}-rad\">");
+        let _ = writeln!(s, "        <function>{body}</function>");
+        let _ = writeln!(s, "      </fcs_function>");
     }
     let _ = writeln!(s, "    </channel>");
     s
@@ -371,6 +434,10 @@ pub fn aircraft_xml(ac: &Aircraft, opt: &ExportOptions) -> String {
     }
     // the throttle a run starts at in steady flight (the thrust lag starts from it)
     let _ = writeln!(x, "    <property value=\"0\">fcs/x2c/throttle-initial</property>");
+    if let Some(g) = &ac.sas {
+        x.push_str(&sas_channel(g, opt.sas_execrate));
+    }
+    let sas = ac.sas.is_some();
     let _ = x.write_str(&surface_channel(
         "elevator",
         "fcs/elevator-cmd-norm",
@@ -378,6 +445,7 @@ pub fn aircraft_xml(ac: &Aircraft, opt: &ExportOptions) -> String {
         l.elevator_rad,
         l.rate_limit_rps[0],
         Some("fcs/pitch-trim-cmd-norm"),
+        sas,
     ));
     let _ = x.write_str(&surface_channel(
         "aileron",
@@ -386,6 +454,7 @@ pub fn aircraft_xml(ac: &Aircraft, opt: &ExportOptions) -> String {
         l.aileron_rad,
         l.rate_limit_rps[1],
         Some("fcs/roll-trim-cmd-norm"),
+        sas,
     ));
     let _ = x.write_str(&surface_channel(
         "rudder",
@@ -394,6 +463,7 @@ pub fn aircraft_xml(ac: &Aircraft, opt: &ExportOptions) -> String {
         l.rudder_rad,
         l.rate_limit_rps[2],
         Some("fcs/yaw-trim-cmd-norm"),
+        sas,
     ));
     let _ = writeln!(x, "    <channel name=\"throttle\">");
     let _ = writeln!(
@@ -749,4 +819,29 @@ fn thrust_force(model: &ThrustModel, cg: &[f64; 3]) -> String {
     let _ = writeln!(x, "    </force>");
     let _ = writeln!(x, "  </external_reactions>");
     x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sas_runs_at_the_loop_rate_and_only_when_asked() {
+        assert_eq!(sas_execrate(120.0), Some(1));
+        assert_eq!(sas_execrate(2400.0), Some(20));
+        for bad in [60.0, 1000.0, 0.0, -240.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(sas_execrate(bad), None, "{bad}");
+        }
+        let mut ac = crate::package::Package::embedded().unwrap().aircraft().unwrap();
+        let opt = ExportOptions { sas_execrate: 20, ..ExportOptions::default() };
+        let x = aircraft_xml(&ac, &opt);
+        assert!(x.contains("<channel name=\"sas\" execrate=\"20\">"), "{x}");
+        assert!(x.contains("<property value=\"0\">fcs/x2c/sas-on</property>"));
+        for s in ["elevator", "aileron", "rudder"] {
+            assert!(x.contains(&format!("<input>fcs/x2c/sas-{s}-rad</input>")), "{s}");
+        }
+        ac.sas = None;
+        let x = aircraft_xml(&ac, &opt);
+        assert!(!x.contains("sas"), "no [sas], no SAS channel");
+    }
 }
