@@ -1,4 +1,4 @@
-//! Sensor models (issue 17, in progress) against the truth they read.
+//! Sensor models against the truth they read.
 
 use x2c::geodetic::FlatEarthOrigin;
 use x2c::session::{StartKind, start_point};
@@ -52,6 +52,17 @@ fn ideal_sensors_read_the_truth_and_noisy_ones_are_seeded() {
     let m = r.mag_gauss.unwrap();
     let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
     assert!((norm(m) - norm(field)).abs() < 1e-12);
+    // and at a known attitude, wings level heading east: body x east, y south, z down
+    let mut east = start.state;
+    east.quat = x2c::sim::state::quat_from_euler(0.0, 0.0, 90f64.to_radians());
+    let m = Sensors::new(SensorSpec::ideal(field), origin, 0.0)
+        .read(&Sim::new(&ac, cfg, east, start.controls).sample())
+        .mag_gauss
+        .unwrap();
+    let want = [field[1], -field[0], field[2]];
+    for k in 0..3 {
+        assert!((m[k] - want[k]).abs() < 1e-12, "heading east: {m:?} vs {want:?}");
+    }
     // noise: seeded, the same twice, another seed another reading
     let noisy = |seed| SensorSpec {
         imu: Some(ImuSpec { gyro_noise_rps: 0.01, accel_noise_mps2: 0.1, ..ImuSpec::default() }),

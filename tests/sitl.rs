@@ -117,13 +117,17 @@ fn bad_datagrams_warn_once_and_do_not_step() {
     let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
     let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
     let mut ap = ArduPilot::new(&ac, cfg, start, ServoMap::ardupilot_default(), ideal());
-    let h = ap.handle(&[1, 2, 3], &mut NoSink);
-    assert!(h.reply.is_none() && h.warning.unwrap().contains("datagram"));
-    assert!(ap.handle(&[1, 2, 3], &mut NoSink).warning.is_none(), "the same warning once");
+    let short = &packet(0, 120, [1500; 4])[..10];
+    let h = ap.handle(short, &mut NoSink);
+    assert!(h.reply.is_none() && h.warning.unwrap().contains("datagram (length)"));
+    assert!(ap.handle(short, &mut NoSink).warning.is_none(), "the same warning once");
     let mut bad = packet(0, 120, [1500; 4]);
     bad[0] = 0;
     let h = ap.handle(&bad, &mut NoSink);
     assert!(h.reply.is_none() && h.warning.unwrap().contains("magic"));
+    // another unknown magic: the same kind, no second warning
+    bad[0] = 1;
+    assert!(ap.handle(&bad, &mut NoSink).warning.is_none());
     assert!(ap.session().is_none(), "nothing flew");
     // a pulse out of range: clamped, warned
     let h = ap.handle(&packet(0, 120, [2500, 1500, 1500, 1500]), &mut NoSink);
@@ -380,4 +384,71 @@ fn bad_sensor_flags_are_refused() {
             assert!(err.contains(want), "{ap} {flags:?}: {err}");
         }
     }
+}
+
+#[test]
+fn sitl_s_moving_frame_rate_steps_on_without_a_restart() {
+    // SITL starts at 1200 Hz and moves 1 Hz a frame toward SIM_RATE_HZ (400 in the X-2C's
+    // parameter file): each step is 1/frame_rate of its packet, the flight goes on
+    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
+    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 1200.0);
+    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let mut ap = ArduPilot::new(&ac, cfg, start.clone(), ServoMap::ardupilot_default(), ideal());
+    let mut t = 0.0;
+    let mut warnings = Vec::new();
+    let mut last_x = f64::NEG_INFINITY;
+    for k in 0..1000u32 {
+        let rate = 1200u16.saturating_sub(k as u16).max(400);
+        let h = ap.handle(&packet(k, rate, [1500; 4]), &mut NoSink);
+        warnings.extend(h.warning);
+        t += 1.0 / f64::from(rate);
+        let v = json(&h.reply.unwrap());
+        let ts = v["timestamp"].as_f64().unwrap();
+        assert!((ts - t).abs() < 1e-9, "frame {k} at {rate} Hz: timestamp {ts} vs {t}");
+        // the aircraft flies on: north never goes back
+        let x = v["position"][0].as_f64().unwrap();
+        assert!(x > last_x, "frame {k}: north {x} after {last_x}");
+        last_x = x;
+    }
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(warnings[0].contains("frame rate moved"), "{warnings:?}");
+    // 20 s-worth of flight on after the ramp: no restart, 1000 frames of time
+    assert!(ap.session().unwrap().t_s() > 1.4);
+    // a frame rate below 50 Hz is refused, once
+    let h = ap.handle(&packet(1000, 10, [1500; 4]), &mut NoSink);
+    assert!(h.reply.is_none() && h.warning.unwrap().contains("below 50 Hz"));
+    assert!(ap.handle(&packet(1001, 10, [1500; 4]), &mut NoSink).warning.is_none());
+}
+
+#[test]
+fn sitl_refuses_a_rotated_flat_earth_frame() {
+    let tmp = tempfile::tempdir().unwrap();
+    let pkg = tmp.path().join("rot");
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("aircraft/x2c");
+    for e in walk(&src) {
+        let to = pkg.join(e.strip_prefix(&src).unwrap());
+        std::fs::create_dir_all(to.parent().unwrap()).unwrap();
+        std::fs::copy(&e, &to).unwrap();
+    }
+    let toml = std::fs::read_to_string(pkg.join("aircraft.toml")).unwrap();
+    let line = toml.lines().position(|l| l.starts_with("frame_heading_deg")).unwrap() + 1;
+    std::fs::write(pkg.join("aircraft.toml"), toml.replace("frame_heading_deg = 0.0", "frame_heading_deg = 30.0"))
+        .unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
+        .args(["sitl", "ardupilot", "--listen", "127.0.0.1:0"])
+        .arg(&pkg)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains(&format!("aircraft.toml:{line}: `frame_heading_deg` is 30 deg")), "{err}");
+}
+
+fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() { out.extend(walk(&p)) } else { out.push(p) }
+    }
+    out
 }

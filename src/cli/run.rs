@@ -153,6 +153,9 @@ pub fn run(a: RunArgs) -> Result<u8> {
     let cli_air = a.env.air()?;
     let gusts = a.env.gusts()?;
     if let Some(plan) = &a.batch {
+        if a.sas {
+            bail!("--sas flies a single run; a batch plan's runs fly without it");
+        }
         return run_batch(&pkg, &ac, cfg, (&cli_air, &gusts), plan, &a);
     }
     let m = match &a.maneuver {

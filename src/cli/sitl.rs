@@ -99,13 +99,15 @@ struct SensorArgs {
     /// GPS velocity noise, 1 sigma (m/s).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_name = "MPS")]
     gps_velocity_noise_mps: f64,
-    /// The Earth's magnetic field, north,east,down (gauss); the default is about Phoenix's.
+    /// The Earth's magnetic field, north,east,down (gauss). The default is roughly the World
+    /// Magnetic Model's at Honolulu, the embedded X-2C's origin (declination about 10 deg east,
+    /// inclination about 37 deg, 35 microtesla); give your own origin's.
     #[arg(
         long,
         value_name = "N,E,D",
         value_delimiter = ',',
         allow_negative_numbers = true,
-        default_value = "0.21,0.015,0.42"
+        default_value = "0.279,0.048,0.210"
     )]
     mag_ned_gauss: Vec<f64>,
     /// The sensor noise's seed: the same seed gives the same readings on every machine.
@@ -171,6 +173,14 @@ pub fn run(a: SitlArgs) -> Result<u8> {
     }
     let pkg = super::load_package(a.package.package.as_deref())?;
     let ac = super::load_aircraft(&pkg)?;
+    if ac.initial.frame_heading_rad != 0.0 {
+        let line = pkg.text.lines().position(|l| l.trim_start().starts_with("frame_heading_deg")).map_or(0, |i| i + 1);
+        bail!(
+            "{}:{line}: `frame_heading_deg` is {} deg; an autopilot is sent north, east and down, so sitl needs the flat-earth frame's x axis north (0; the runway's heading is separate)",
+            pkg.dir.join("aircraft.toml").display(),
+            (ac.initial.frame_heading_rad.to_degrees() * 1e6).round() / 1e6
+        );
+    }
     let cfg = SimConfig { env: a.env.environment(&ac)?, ..SimConfig::default() };
     let kind = match a.start {
         Some(StartArg::Air) => StartKind::Trim,
@@ -186,26 +196,17 @@ pub fn run(a: SitlArgs) -> Result<u8> {
         heading_rad: ac.initial.frame_heading_rad,
     };
     let sensors = x2c::sim::sensors::Sensors::new(a.sensors.spec()?, origin, cfg.env.delta_t_k);
-    if let AutopilotArg::Px4 = a.autopilot {
-        return px4(&a, &ac, cfg, start, sensors);
-    }
-    let listen = a.listen.unwrap_or(std::net::SocketAddr::from(([127, 0, 0, 1], 9002)));
-    let socket = std::net::UdpSocket::bind(listen).with_context(|| format!("cannot listen on {listen}"))?;
-    socket.set_read_timeout(Some(std::time::Duration::from_millis(100)))?;
-    println!(
-        "x2c is ArduPilot SITL's physics for {} on udp://{} (JSON back-end; ArduPlane's servo channels 1-4). Waiting for SITL ...",
-        ac.name,
-        socket.local_addr()?
-    );
-    let stop = Arc::new(AtomicBool::new(false));
-    let q = stop.clone();
-    let _ = ctrlc::set_handler(move || q.store(true, Ordering::SeqCst));
     if !(a.fg_rate_hz > 0.0 && a.fg_rate_hz <= 1000.0) {
         bail!("--fg-rate-hz {}: must be in (0, 1000]", a.fg_rate_hz);
     }
-    let moving = cfg.env.has_wind();
+    if !(a.rate_hz >= 50.0 && a.rate_hz <= 2000.0) {
+        bail!("--rate-hz {}: must be in 50..2000", a.rate_hz);
+    }
+    let stop = Arc::new(AtomicBool::new(false));
+    let q = stop.clone();
+    let _ = ctrlc::set_handler(move || q.store(true, Ordering::SeqCst));
     let mut recorder = match &a.record {
-        Some(p) => Some(Recorder::with_wind(super::fly::create_stream(p, a.force)?, &ac, moving)?),
+        Some(p) => Some(Recorder::with_wind(super::fly::create_stream(p, a.force)?, &ac, cfg.env.has_wind())?),
         None => None,
     };
     let mut display = match a.fg {
@@ -220,24 +221,61 @@ pub fn run(a: SitlArgs) -> Result<u8> {
         }
         None => None,
     };
-    let mut ap = ArduPilot::new(&ac, cfg, start, ac.servos.clone(), sensors);
     let served = {
         let mut sinks = Sinks::new()
             .with_opt(recorder.as_mut().map(|r| r as &mut dyn Sink))
             .with_opt(display.as_mut().map(|d| d as &mut dyn Sink));
-        let s = serve_udp(&socket, &mut ap, &mut sinks, a.duration, &stop, &mut |w| eprintln!("x2c: {w}"))?;
+        let s = match a.autopilot {
+            AutopilotArg::Ardupilot => ardupilot(&a, &ac, cfg, start, sensors, &stop, &mut sinks)?,
+            AutopilotArg::Px4 => px4(&a, &ac, cfg, start, sensors, &stop, &mut sinks)?,
+        };
         if let Some(e) = sinks.take_error() {
             eprintln!("x2c: a sink failed: {e}");
         }
         s
     };
-    println!("Answered {} packets; flight time {:.3} s", served.replies, served.t_end_s);
     if let (Some(r), Some(p)) = (recorder, &a.record) {
         let rows = r.rows();
         r.finish().with_context(|| format!("writing {}", p.display()))?;
         println!("Record: {} ({rows} rows)", p.display());
     }
+    if served.crashes > 0 {
+        println!("Crashed or diverged {} time(s)", served.crashes);
+        return Ok(1);
+    }
     Ok(0)
+}
+
+fn ardupilot(
+    a: &SitlArgs,
+    ac: &x2c::sim::aircraft::Aircraft,
+    cfg: SimConfig,
+    start: x2c::session::StartPoint,
+    sensors: x2c::sim::sensors::Sensors,
+    stop: &AtomicBool,
+    sinks: &mut Sinks<'_>,
+) -> Result<x2c::session::sitl::Served> {
+    let listen = a.listen.unwrap_or(std::net::SocketAddr::from(([127, 0, 0, 1], 9002)));
+    let socket = std::net::UdpSocket::bind(listen).with_context(|| format!("cannot listen on {listen}"))?;
+    socket.set_read_timeout(Some(std::time::Duration::from_millis(100)))?;
+    println!(
+        "x2c is ArduPilot SITL's physics for {} on udp://{} (JSON back-end; ArduPlane's servo channels 1-4). Waiting for SITL ...",
+        ac.name,
+        socket.local_addr()?
+    );
+    // SITL's home is its start location: the package's origin on its field
+    println!(
+        "  sim_vehicle.py -v ArduPlane -f plane --model JSON:{} --custom-location={:.7},{:.7},{:.2},{:.1}",
+        socket.local_addr()?.ip(),
+        ac.initial.lat_lon_rad[0].to_degrees(),
+        ac.initial.lat_lon_rad[1].to_degrees(),
+        cfg.env.terrain.elevation_m(0.0, 0.0),
+        ac.initial.runway_heading_rad.to_degrees()
+    );
+    let mut ap = ArduPilot::new(ac, cfg, start, ac.servos.clone(), sensors);
+    let served = serve_udp(&socket, &mut ap, sinks, a.duration, stop, &mut |w| eprintln!("x2c: {w}"))?;
+    println!("Answered {} packets; flight time {:.3} s", served.replies, served.t_end_s);
+    Ok(served)
 }
 
 fn px4(
@@ -246,10 +284,9 @@ fn px4(
     mut cfg: SimConfig,
     start: x2c::session::StartPoint,
     sensors: x2c::sim::sensors::Sensors,
-) -> Result<u8> {
-    if !(a.rate_hz >= 50.0 && a.rate_hz <= 2000.0) {
-        bail!("--rate-hz {}: must be in 50..2000", a.rate_hz);
-    }
+    stop: &AtomicBool,
+    sinks: &mut Sinks<'_>,
+) -> Result<x2c::session::sitl::Served> {
     cfg.dt_s = 1.0 / a.rate_hz;
     let listen = a.listen.unwrap_or(std::net::SocketAddr::from(([127, 0, 0, 1], 4560)));
     let listener = std::net::TcpListener::bind(listen).with_context(|| format!("cannot listen on {listen}"))?;
@@ -259,14 +296,9 @@ fn px4(
         listener.local_addr()?,
         a.rate_hz
     );
-    let stop = Arc::new(AtomicBool::new(false));
-    let q = stop.clone();
-    let _ = ctrlc::set_handler(move || q.store(true, Ordering::SeqCst));
     let mut sim = x2c::session::sitl::Px4::new(ac, cfg, start, sensors);
     let served =
-        x2c::session::sitl::serve_px4(&listener, &mut sim, &mut x2c::session::NoSink, a.duration, &stop, &mut |w| {
-            eprintln!("x2c: {w}")
-        })?;
+        x2c::session::sitl::serve_px4(&listener, &mut sim, sinks, a.duration, stop, &mut |w| eprintln!("x2c: {w}"))?;
     println!("Sent {} steps of sensor messages; flight time {:.3} s", served.replies, served.t_end_s);
-    Ok(0)
+    Ok(served)
 }

@@ -616,6 +616,12 @@ impl<'a> Session<'a> {
         self.sim.command(&cmd);
     }
 
+    /// Steps of `dt_s` from now on (see [`Sim::set_dt`]); a reset keeps it.
+    pub fn set_dt(&mut self, dt_s: f64) {
+        self.config.dt_s = dt_s;
+        self.sim.set_dt(dt_s);
+    }
+
     /// The present instant with flight time.
     pub fn sample(&self) -> Sample {
         let mut s = self.sim.sample();

@@ -46,6 +46,9 @@ pub struct Handled {
     pub stopped: Option<Stop>,
 }
 
+/// The slowest frame rate flown \[Hz\]: a step of 20 ms at most.
+pub const MIN_FRAME_RATE_HZ: f64 = 50.0;
+
 /// ArduPilot SITL's physics back-end over one flight.
 pub struct ArduPilot<'a> {
     aircraft: &'a Aircraft,
@@ -96,12 +99,12 @@ impl<'a> ArduPilot<'a> {
         self.session.as_ref()
     }
 
-    fn warn_once(&mut self, what: String) -> Option<String> {
-        let key: String = what.chars().take(40).collect();
-        if self.warned.contains(&key) {
+    /// `what`, the first time a warning of `kind` comes.
+    fn warn_once(&mut self, kind: &str, what: String) -> Option<String> {
+        if self.warned.iter().any(|k| k == kind) {
             return None;
         }
-        self.warned.push(key);
+        self.warned.push(kind.to_string());
         Some(what)
     }
 
@@ -128,43 +131,62 @@ impl<'a> ArduPilot<'a> {
                     PacketError::Length { .. } => "length",
                     PacketError::FrameRate => "rate",
                 };
-                out.warning = self.warn_once(format!("ignored a datagram ({kind}): {e}"));
+                out.warning = self.warn_once(kind, format!("ignored a datagram ({kind}): {e}"));
                 return out;
             }
         };
+        if f64::from(p.frame_rate_hz) < MIN_FRAME_RATE_HZ {
+            out.warning = self.warn_once(
+                "slow",
+                format!(
+                    "ignored a packet at {} Hz: below {MIN_FRAME_RATE_HZ} Hz x2c's step would be too long for its integrator",
+                    p.frame_rate_hz
+                ),
+            );
+            return out;
+        }
         let decision = lockstep(self.last_frame, p.frame_count);
         if decision == Lockstep::Resend {
             out.reply = self.last_reply.clone();
             return out;
         }
-        if self.session.is_none()
-            || decision == Lockstep::Reset
-            || p.frame_rate_hz != self.frame_rate_hz
-            || self.crashed
-        {
+        if self.session.is_none() || decision == Lockstep::Reset || self.crashed {
             if self.session.is_some() {
                 out.warning = Some(match decision {
                     Lockstep::Reset => format!("SITL restarted (frame {}): the flight starts again", p.frame_count),
-                    _ if self.crashed => "the flight starts again after the stop".into(),
-                    _ => format!(
-                        "frame rate {} Hz (was {}): the flight starts again",
-                        p.frame_rate_hz, self.frame_rate_hz
-                    ),
+                    _ => "the flight starts again after the stop".into(),
                 });
             }
             self.restart(p.frame_rate_hz);
+        } else if p.frame_rate_hz != self.frame_rate_hz {
+            // SITL moves its rate 1 Hz a frame toward SIM_RATE_HZ: the next step is 1/frame_rate
+            out.warning = self.warn_once(
+                "rate",
+                format!(
+                    "SITL's frame rate moved ({} Hz to {} Hz): each step is 1/frame_rate of its packet",
+                    self.frame_rate_hz, p.frame_rate_hz
+                ),
+            );
+            if let Some(session) = self.session.as_mut() {
+                session.set_dt(1.0 / f64::from(p.frame_rate_hz));
+            }
+            self.frame_rate_hz = p.frame_rate_hz;
         } else if decision == Lockstep::Skipped {
-            out.warning = self.warn_once(format!(
-                "frames skipped ({} after {}): SITL lost replies; stepping on",
-                p.frame_count,
-                self.last_frame.unwrap_or(0)
-            ));
+            out.warning = self.warn_once(
+                "skipped",
+                format!(
+                    "frames skipped ({} after {}): SITL lost replies; stepping on",
+                    p.frame_count,
+                    self.last_frame.unwrap_or(0)
+                ),
+            );
         }
         let limits = self.aircraft.controls;
         let pwm = &p.pwm_us[..p.channels];
         if pwm.iter().any(|&w| w != 0 && !(800..=2200).contains(&w)) {
-            out.warning =
-                out.warning.or(self.warn_once("a pulse outside 800..2200 us: clamped to the servo's range".into()));
+            out.warning = out
+                .warning
+                .or(self.warn_once("pulse", "a pulse outside 800..2200 us: clamped to the servo's range".into()));
         }
         self.commanded.set(self.servos.controls(pwm, &limits, &self.commanded.get()));
         let Some(session) = self.session.as_mut() else { return out };
@@ -173,7 +195,8 @@ impl<'a> ArduPilot<'a> {
             out.stopped = Some(stop);
             self.crashed = true;
         }
-        let reply = reply_of(session, self.aircraft, &self.sensors.read(&session.sample()));
+        let home_m = self.config.env.terrain.elevation_m(0.0, 0.0);
+        let reply = reply_of(session, self.aircraft, &self.sensors.read(&session.sample()), home_m);
         match reply.to_line() {
             Ok(line) => {
                 self.last_reply = Some(line.clone());
@@ -190,7 +213,9 @@ impl<'a> ArduPilot<'a> {
 /// `readings` (the truth where a sensor is off), the rest true. ArduPilot takes the airspeed as
 /// an equivalent airspeed (SIM_Aircraft.h's `airspeed`, "EAS"): the pitot's indicated airspeed,
 /// which is the EAS for x2c's incompressible pitot (sqrt(2 qbar / rho0) where it is off).
-pub fn reply_of(session: &Session<'_>, ac: &Aircraft, readings: &Readings) -> Reply {
+/// The position is from home, SITL's start location: the flat-earth origin on the ground,
+/// `home_elevation_m` above sea level.
+pub fn reply_of(session: &Session<'_>, ac: &Aircraft, readings: &Readings, home_elevation_m: f64) -> Reply {
     let s = session.sample();
     let c = dcm_ned_to_body(&s.state.quat);
     let v_ned = c.transpose() * s.state.vel_body_mps;
@@ -204,7 +229,7 @@ pub fn reply_of(session: &Session<'_>, ac: &Aircraft, readings: &Readings) -> Re
             gyro: readings.gyro_rps.unwrap_or([w.x, w.y, w.z]),
             accel_body: readings.accel_mps2.unwrap_or([f.x, f.y, f.z]),
         },
-        position: [s.state.pos_ned_m.x, s.state.pos_ned_m.y, s.state.pos_ned_m.z],
+        position: [s.state.pos_ned_m.x, s.state.pos_ned_m.y, s.state.pos_ned_m.z + home_elevation_m],
         velocity: [v_ned.x, v_ned.y, v_ned.z],
         quaternion: [q[0], q[1], q[2], q[3]],
         airspeed: readings.pitot.map_or(eas, |p| p[1]),
@@ -219,10 +244,25 @@ pub fn reply_of(session: &Session<'_>, ac: &Aircraft, readings: &Readings) -> Re
 pub struct Served {
     /// Packets answered.
     pub replies: u64,
-    /// Warnings given.
+    /// The first [`Served::KEPT`] warnings given.
     pub warnings: Vec<String>,
     /// Flight time at the end \[s\].
     pub t_end_s: f64,
+    /// Flights that ended in a crash or a divergence.
+    pub crashes: u64,
+}
+
+impl Served {
+    /// How many warnings are kept.
+    pub const KEPT: usize = 100;
+
+    /// Tells `warn` and keeps `w`.
+    fn say(&mut self, warn: &mut dyn FnMut(&str), w: &str) {
+        warn(w);
+        if self.warnings.len() < Self::KEPT {
+            self.warnings.push(w.to_string());
+        }
+    }
 }
 
 /// Serves SITL on `socket` until the flight time reaches `duration_s` (if given) or `stop`
@@ -237,7 +277,7 @@ pub fn serve_udp(
     warn: &mut dyn FnMut(&str),
 ) -> std::io::Result<Served> {
     let mut buf = [0u8; 2048];
-    let mut served = Served { replies: 0, warnings: Vec::new(), t_end_s: 0.0 };
+    let mut served = Served { replies: 0, warnings: Vec::new(), t_end_s: 0.0, crashes: 0 };
     while !stop.load(std::sync::atomic::Ordering::Relaxed) {
         let (n, from) = match socket.recv_from(&mut buf) {
             Ok(x) => x,
@@ -247,9 +287,9 @@ pub fn serve_udp(
         };
         let h = ap.handle(buf.get(..n).unwrap_or(&[]), sinks);
         if let Some(w) = &h.warning {
-            warn(w);
-            served.warnings.push(w.clone());
+            served.say(warn, w);
         }
+        served.crashes += u64::from(h.stopped.is_some());
         if let Some(line) = &h.reply {
             // a reply that cannot be sent now is lost: SITL resends the frame
             if socket.send_to(line.as_bytes(), from).is_ok() {
@@ -277,7 +317,6 @@ pub struct Px4<'a> {
     sensors: Sensors,
     /// PX4 has sent controls: lockstep from now on.
     pub lockstep: bool,
-    last_fix: Option<crate::sim::sensors::GpsFix>,
 }
 
 impl<'a> Px4<'a> {
@@ -287,7 +326,7 @@ impl<'a> Px4<'a> {
         let commanded = Rc::new(Cell::new(start.controls));
         let driver = Commanded { controls: commanded.clone() };
         let session = Session::new(aircraft, config, start, Box::new(driver));
-        Px4 { aircraft, session, commanded, sensors, lockstep: false, last_fix: None }
+        Px4 { aircraft, session, commanded, sensors, lockstep: false }
     }
 
     /// The flight.
@@ -295,22 +334,25 @@ impl<'a> Px4<'a> {
         &self.session
     }
 
-    /// The messages of the present instant: HIL_SENSOR, and HIL_GPS and HIL_STATE_QUATERNION
-    /// when the GPS has a new fix.
+    /// The messages of the present instant: HIL_SENSOR, HIL_GPS when the GPS has a new fix,
+    /// and the true state, HIL_STATE_QUATERNION.
     pub fn messages(&mut self) -> Vec<mavlink::dialects::common::MavMessage> {
         let s = self.session.sample();
         let r = self.sensors.read(&s);
-        let t_us = (s.t_s * 1e6).round() as u64;
+        let t_us = self.time_us();
         let mut out = vec![crate::peers::px4::hil_sensor(t_us, &r)];
         if let Some(f) = r.gps {
-            self.last_fix = Some(f);
             out.push(crate::peers::px4::hil_gps(t_us, &f));
         }
-        if let (Some(f), true) = (self.last_fix, r.gps.is_some()) {
-            let ias = r.pitot.map_or(s.air.tas_mps, |p| p[1]);
-            out.push(crate::peers::px4::hil_state(t_us, &s, &f, ias));
-        }
+        // the ground truth, every step (PX4 asks for it at 200 Hz)
+        let ias = (2.0 * s.air.qbar_pa / crate::sim::sensors::RHO0_KG_M3).sqrt();
+        out.push(crate::peers::px4::hil_state(t_us, &s, &self.sensors.truth(&s), ias));
         out
+    }
+
+    /// The present flight time in PX4's microseconds (the stamp of [`Px4::messages`]).
+    pub fn time_us(&self) -> u64 {
+        (self.session.sample().t_s * 1e6).round() as u64
     }
 
     /// PX4's actuator outputs: the controls of the next step; the first turns lockstep on.
@@ -338,30 +380,60 @@ pub fn serve_px4(
     warn: &mut dyn FnMut(&str),
 ) -> std::io::Result<Served> {
     use mavlink::dialects::common::MavMessage;
-    let (stream, _) = listener.accept()?;
+    use std::time::Duration;
+    let mut served = Served { replies: 0, warnings: Vec::new(), t_end_s: 0.0, crashes: 0 };
+    // wait for PX4 without blocking a stop (Ctrl-C)
+    listener.set_nonblocking(true)?;
+    let stream = loop {
+        match listener.accept() {
+            Ok((s, _)) => break s,
+            Err(e) if e.kind() == std::io::ErrorKind::WouldBlock => {
+                if stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    return Ok(served);
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            }
+            Err(e) => return Err(e),
+        }
+    };
+    stream.set_nonblocking(false)?;
     stream.set_nodelay(true)?;
+    // a PX4 that stops reading must not hold the loop for ever
+    stream.set_write_timeout(Some(Duration::from_secs(1)))?;
     let mut reader = mavlink::MavlinkReader::new(stream.try_clone()?);
     let mut writer = std::io::BufWriter::new(stream.try_clone()?);
     let header = mavlink::MavHeader { system_id: 1, component_id: 1, sequence: 0 };
-    let mut served = Served { replies: 0, warnings: Vec::new(), t_end_s: 0.0 };
     let mut seq = 0u8;
+    let mut quiet_warned = false;
     while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+        let sent_t_us = px4.time_us();
         for m in px4.messages() {
             let h = mavlink::MavHeader { sequence: seq, ..header };
             seq = seq.wrapping_add(1);
-            if mavlink::write_v2_msg(&mut writer, h, &m).is_err() {
-                warn("PX4 disconnected");
-                served.warnings.push("PX4 disconnected".into());
+            if let Err(e) = mavlink::write_v2_msg(&mut writer, h, &m) {
+                served.say(warn, &format!("PX4 disconnected ({e})"));
                 return Ok(served);
             }
         }
-        std::io::Write::flush(&mut writer)?;
+        if let Err(e) = std::io::Write::flush(&mut writer) {
+            served.say(warn, &format!("PX4 disconnected ({e})"));
+            return Ok(served);
+        }
         served.replies += 1;
-        // free-running until the first controls: poll; in lockstep: wait for them
-        stream.set_read_timeout(Some(std::time::Duration::from_millis(if px4.lockstep { 1000 } else { 1 })))?;
+        // free-running until the first controls: poll; in lockstep: wait for the controls of
+        // the sensors just sent (PX4 stamps them with that time), dropping older ones queued
+        // while x2c ran free
+        stream.set_read_timeout(Some(Duration::from_millis(if px4.lockstep { 1000 } else { 1 })))?;
         loop {
             match reader.read_any_message::<MavMessage>() {
                 Ok((_, MavMessage::HIL_ACTUATOR_CONTROLS(c))) => {
+                    if px4.lockstep && c.time_usec < sent_t_us {
+                        continue;
+                    }
+                    if !px4.lockstep && quiet_warned {
+                        let w = "PX4 answers again: lockstep".to_string();
+                        served.say(warn, &w);
+                    }
                     px4.actuators(&c.controls);
                     break;
                 }
@@ -370,15 +442,17 @@ pub fn serve_px4(
                     if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) =>
                 {
                     if px4.lockstep {
-                        let w = "no HIL_ACTUATOR_CONTROLS for 1 s: running on with the last".to_string();
-                        warn(&w);
-                        served.warnings.push(w);
+                        // PX4 paused or stopped: run free (polling) until its controls return
+                        px4.lockstep = false;
+                        quiet_warned = true;
+                        let w = "no HIL_ACTUATOR_CONTROLS for 1 s: running free on the last until PX4 answers again"
+                            .to_string();
+                        served.say(warn, &w);
                     }
                     break;
                 }
-                Err(mavlink::error::MessageReadError::Io(_)) => {
-                    warn("PX4 disconnected");
-                    served.warnings.push("PX4 disconnected".into());
+                Err(mavlink::error::MessageReadError::Io(e)) => {
+                    served.say(warn, &format!("PX4 disconnected ({e})"));
                     return Ok(served);
                 }
                 Err(_) => continue,
@@ -386,8 +460,8 @@ pub fn serve_px4(
         }
         if let Err(s) = px4.step(sinks) {
             let w = format!("{s}");
-            warn(&w);
-            served.warnings.push(w);
+            served.say(warn, &w);
+            served.crashes += 1;
             return Ok(served);
         }
         served.t_end_s = px4.session().t_s();

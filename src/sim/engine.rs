@@ -126,6 +126,9 @@ pub struct Sim<'a> {
     state: State,
     actuators: Controls,
     steps: u64,
+    /// The time and step count the present step length started at: t = t0 + (n - n0) dt,
+    /// exact multiples of dt from there.
+    epoch: (f64, u64),
     out_of_range_steps: [u64; Variable::COUNT],
     /// Air data at the start of the last step taken (its first RK4 stage), or of the start.
     air_at_step: AirData,
@@ -159,6 +162,7 @@ impl<'a> Sim<'a> {
             state,
             actuators: aircraft.controls.clamp(&controls),
             steps: 0,
+            epoch: (0.0, 0),
             out_of_range_steps: [0; Variable::COUNT],
             air_at_step: super::models::air_data(aircraft, &config.env, &state),
             friction: FrictionMemory::default(),
@@ -240,6 +244,20 @@ impl<'a> Sim<'a> {
     pub fn step(&mut self, cmd: &Controls) -> Result<(), Diverged> {
         self.command(cmd);
         self.advance()
+    }
+
+    /// Steps of `dt_s` from now on, the state as it is (for a peer whose frame rate moves, as
+    /// ArduPilot SITL's does): the gear's and the shaft's sub-steps and the turbulence filters
+    /// follow it.
+    pub fn set_dt(&mut self, dt_s: f64) {
+        let ac = self.aircraft;
+        if dt_s != self.config.dt_s {
+            self.epoch = (self.t_s, self.steps);
+        }
+        self.config.dt_s = dt_s;
+        self.substeps = stiffness_substeps(&ac.ground, ac.mass.mass_kg(), dt_s);
+        self.shaft_substeps = ac.propulsion.powerplant().map_or(1, |p| p.substeps(dt_s));
+        self.wind.set_dt(dt_s);
     }
 
     /// Moves the actuators toward `cmd` (clamped, rate-limited over one step); they are then
@@ -333,13 +351,13 @@ impl<'a> Sim<'a> {
         }
         self.air_at_step = air;
         // the air for the next step, from the state this one reached
-        self.hold_wind((self.steps + 1) as f64 * dt);
+        self.hold_wind(self.epoch.0 + (self.steps + 1 - self.epoch.1) as f64 * dt);
         let u = self.actuators;
         if matches!(ac.propulsion, super::aircraft::Propulsion::Thrust { lag_s, .. } if lag_s <= 0.0) {
             self.state.thrust_n = ac.propulsion.thrust_command_n(u.throttle, self.sample_air().tas_mps);
         }
         self.steps += 1;
-        self.t_s = self.steps as f64 * dt;
+        self.t_s = self.epoch.0 + (self.steps - self.epoch.1) as f64 * dt;
         self.touching_before = self.touching_mask();
         // far above the ground the contacts stay clear: nothing to compute (or copy) per step
         let far = ac.ground.contacts.is_empty()

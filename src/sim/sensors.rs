@@ -146,6 +146,21 @@ impl Sensors {
         if sigma == 0.0 { 0.0 } else { sigma * self.noise.sample() }
     }
 
+    /// The true position and velocity of sample `s` as a fix (no noise, whatever the GPS's
+    /// rate): the ground truth an autopilot's log compares its estimate with.
+    pub fn truth(&self, s: &Sample) -> GpsFix {
+        let p = s.state.pos_ned_m;
+        let g = self.origin.to_geodetic(p.x, p.y, p.z);
+        let v = dcm_ned_to_body(&s.state.quat).transpose() * s.state.vel_body_mps;
+        GpsFix {
+            lat_lon_deg: [g.lat_rad.to_degrees(), g.lon_rad.to_degrees()],
+            alt_msl_m: g.alt_m,
+            vel_ned_mps: [v.x, v.y, v.z],
+            accuracy_m: [0.0, 0.0],
+            fix_type: 3,
+        }
+    }
+
     /// The readings of sample `s`. Noise is drawn in a fixed order (IMU, baro, pitot, GPS), so
     /// a sensor switched on or off changes the others' draws but never their determinism.
     pub fn read(&mut self, s: &Sample) -> Readings {

@@ -635,6 +635,8 @@ pub struct Turbulence {
     channels: Option<[Channel; 4]>,
     /// The (V, h) the channels were discretized for.
     at: (f64, f64),
+    /// The step changed since they were: rediscretize at the next step.
+    dt_changed: bool,
     now: TurbulenceSample,
 }
 
@@ -649,7 +651,17 @@ impl Turbulence {
             noise: Normal::new(spec.seed),
             channels: None,
             at: (f64::NAN, f64::NAN),
+            dt_changed: false,
             now: TurbulenceSample::default(),
+        }
+    }
+
+    /// Steps of `dt_s` from now on: the filters keep their state (that of the continuous
+    /// system) and are discretized again for the new step at the next [`Turbulence::step`].
+    pub fn set_dt(&mut self, dt_s: f64) {
+        if dt_s != self.dt_s {
+            self.dt_s = dt_s;
+            self.dt_changed = true;
         }
     }
 
@@ -680,7 +692,8 @@ impl Turbulence {
             }
             Some(_) => {
                 let moved = |now: f64, then: f64| (now - then).abs() > REDISCRETIZE * then.abs().max(1.0);
-                if moved(v_mps, self.at.0) || moved(agl_m, self.at.1) {
+                if self.dt_changed || moved(v_mps, self.at.0) || moved(agl_m, self.at.1) {
+                    self.dt_changed = false;
                     let systems = self.systems(v_mps, agl_m);
                     if let Some(ch) = &mut self.channels {
                         for (c, s) in ch.iter_mut().zip(systems) {
@@ -867,6 +880,13 @@ impl WindField {
             gusts: Vec::new(),
             held: None,
             now: Gusts::default(),
+        }
+    }
+
+    /// Steps of `dt_s` from now on (see [`Turbulence::set_dt`]).
+    pub fn set_dt(&mut self, dt_s: f64) {
+        if let Some(t) = &mut self.turbulence {
+            t.set_dt(dt_s);
         }
     }
 

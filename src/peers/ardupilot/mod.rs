@@ -128,8 +128,9 @@ pub fn lockstep(last: Option<u32>, frame_count: u32) -> Lockstep {
     match last {
         None => Lockstep::Step,
         Some(l) if frame_count == l => Lockstep::Resend,
-        Some(l) if frame_count < l => Lockstep::Reset,
+        // the counter wraps after 2^32 frames (four months at 400 Hz): the next frame
         Some(l) if frame_count == l.wrapping_add(1) => Lockstep::Step,
+        Some(l) if frame_count < l => Lockstep::Reset,
         Some(_) => Lockstep::Skipped,
     }
 }
@@ -256,6 +257,8 @@ mod tests {
         assert_eq!(lockstep(Some(5), 6), Lockstep::Step);
         assert_eq!(lockstep(Some(5), 5), Lockstep::Resend);
         assert_eq!(lockstep(Some(5), 0), Lockstep::Reset);
+        // the counter's wrap is the next frame, not a restart
+        assert_eq!(lockstep(Some(u32::MAX), 0), Lockstep::Step);
         assert_eq!(lockstep(Some(5), 9), Lockstep::Skipped);
     }
 

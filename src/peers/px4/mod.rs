@@ -83,8 +83,9 @@ pub fn hil_gps(time_usec: u64, f: &GpsFix) -> MavMessage {
     })
 }
 
-/// HIL_STATE_QUATERNION (the ground truth) of sample `s` over the fix `gps` at `time_usec`.
-pub fn hil_state(time_usec: u64, s: &crate::sim::engine::Sample, gps: &GpsFix, ias_mps: f64) -> MavMessage {
+/// HIL_STATE_QUATERNION (the ground truth) of sample `s`, at the true position and velocity
+/// `truth`, at `time_usec`.
+pub fn hil_state(time_usec: u64, s: &crate::sim::engine::Sample, truth: &GpsFix, ias_mps: f64) -> MavMessage {
     let q = s.state.quat;
     let w = s.state.omega_body_rps;
     let a = s.specific_force_mps2;
@@ -96,12 +97,12 @@ pub fn hil_state(time_usec: u64, s: &crate::sim::engine::Sample, gps: &GpsFix, i
         rollspeed: w.x as f32,
         pitchspeed: w.y as f32,
         yawspeed: w.z as f32,
-        lat: (gps.lat_lon_deg[0] * 1e7).round() as i32,
-        lon: (gps.lat_lon_deg[1] * 1e7).round() as i32,
-        alt: (gps.alt_msl_m * 1000.0).round() as i32,
-        vx: cm(gps.vel_ned_mps[0]),
-        vy: cm(gps.vel_ned_mps[1]),
-        vz: cm(gps.vel_ned_mps[2]),
+        lat: (truth.lat_lon_deg[0] * 1e7).round() as i32,
+        lon: (truth.lat_lon_deg[1] * 1e7).round() as i32,
+        alt: (truth.alt_msl_m * 1000.0).round() as i32,
+        vx: cm(truth.vel_ned_mps[0]),
+        vy: cm(truth.vel_ned_mps[1]),
+        vz: cm(truth.vel_ned_mps[2]),
         ind_airspeed: (ias_mps * 100.0).round().clamp(0.0, 65534.0) as u16,
         true_airspeed: (s.air.tas_mps * 100.0).round().clamp(0.0, 65534.0) as u16,
         xacc: mg(a.x),
