@@ -22,6 +22,28 @@ fn ideal() -> x2c::sim::sensors::Sensors {
     x2c::sim::sensors::Sensors::new(x2c::sim::sensors::SensorSpec::ideal([0.21, 0.015, 0.42]), origin, 0.0)
 }
 
+/// `x2c ARGS`, listening on a port of its choosing: the child (its stderr piped when asked),
+/// its stdout after the first line, and the address that line names after `SCHEME://`.
+fn listening(
+    args: &[&str],
+    scheme: &str,
+    stderr: bool,
+) -> (std::process::Child, std::io::BufReader<std::process::ChildStdout>, String) {
+    use std::io::BufRead;
+    let mut cmd = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"));
+    cmd.args(args).stdout(std::process::Stdio::piped());
+    if stderr {
+        cmd.stderr(std::process::Stdio::piped());
+    }
+    let mut child = cmd.spawn().unwrap();
+    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
+    let mut first = String::new();
+    out.read_line(&mut first).unwrap();
+    let at = format!("{scheme}://");
+    let addr = first.split(at.as_str()).nth(1).and_then(|r| r.split_whitespace().next()).unwrap().to_string();
+    (child, out, addr)
+}
+
 fn json(line: &str) -> serde_json::Value {
     assert!(line.starts_with('\n') && line.ends_with('\n'), "{line:?}");
     serde_json::from_str(line.trim()).unwrap()
@@ -138,20 +160,11 @@ fn bad_datagrams_warn_once_and_do_not_step() {
 /// its own port and reads one JSON line per packet; `--duration` ends the flight.
 #[test]
 fn the_command_answers_over_udp() {
-    use std::io::BufRead;
     let dir = tempfile::tempdir().unwrap();
     let record = dir.path().join("sitl.csv");
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
-        .args(["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--start", "air", "--duration", "1", "--record"])
-        .arg(&record)
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
-    let mut first = String::new();
-    out.read_line(&mut first).unwrap();
-    let addr = first.split("udp://").nth(1).and_then(|r| r.split_whitespace().next()).unwrap().to_string();
+    let rec = record.to_str().unwrap();
+    let args = ["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--start", "air", "--duration", "1", "--record", rec];
+    let (mut child, mut out, addr) = listening(&args, "udp", true);
     let client = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
     client.set_read_timeout(Some(std::time::Duration::from_secs(5))).unwrap();
     let mut buf = [0u8; 4096];
@@ -177,33 +190,15 @@ fn the_command_answers_over_udp() {
 /// 20 deg of bank for 60 s within 2 deg, started at 3,000 ft.
 #[test]
 fn an_autopilot_over_the_protocol_holds_twenty_degrees_of_bank() {
-    use std::io::BufRead;
     let python = std::process::Command::new("python3").arg("--version").output();
     if python.is_err() {
         assert!(std::env::var("CI").as_deref() != Ok("true"), "CI=true: python3 is missing");
         eprintln!("SKIPPED: no python3 here");
         return;
     }
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
-        .args([
-            "sitl",
-            "ardupilot",
-            "--listen",
-            "127.0.0.1:0",
-            "--start",
-            "air",
-            "--alt-ft",
-            "3000",
-            "--duration",
-            "75",
-        ])
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
-    let mut first = String::new();
-    out.read_line(&mut first).unwrap();
-    let addr = first.split("udp://").nth(1).and_then(|r| r.split_whitespace().next()).unwrap().to_string();
+    let args =
+        ["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--start", "air", "--alt-ft", "3000", "--duration", "75"];
+    let (mut child, _out, addr) = listening(&args, "udp", false);
     let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/sitl/bank_hold.py");
     let o = std::process::Command::new("python3").arg(&script).arg(&addr).arg("75").output().unwrap();
     let so = String::from_utf8_lossy(&o.stdout);
@@ -248,17 +243,9 @@ fn servo_channels_come_from_the_package() {
 /// units and signs, and HIL_ACTUATOR_CONTROLS in lockstep roll the aircraft the way PX4 means.
 #[test]
 fn pymavlink_as_px4_reads_the_sensors_and_flies_the_aircraft() {
-    use std::io::BufRead;
     let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
-        .args(["sitl", "px4", "--listen", "127.0.0.1:0", "--start", "air", "--duration", "3"])
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
-    let mut first = String::new();
-    out.read_line(&mut first).unwrap();
-    let addr = first.split("tcp://").nth(1).and_then(|r| r.split_whitespace().next()).unwrap().to_string();
+    let args = ["sitl", "px4", "--listen", "127.0.0.1:0", "--start", "air", "--duration", "3"];
+    let (mut child, _out, addr) = listening(&args, "tcp", false);
     let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/sitl/run_px4.sh");
     let [lat, lon] = ac.initial.lat_lon_rad.map(f64::to_degrees);
     let o = std::process::Command::new("bash")
@@ -287,17 +274,8 @@ fn pymavlink_as_px4_reads_the_sensors_and_flies_the_aircraft() {
 /// A MAVLink peer that disconnects: one clear warning, a clean exit, no panic.
 #[test]
 fn a_px4_that_disconnects_gets_one_warning() {
-    use std::io::{BufRead, Read};
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
-        .args(["sitl", "px4", "--listen", "127.0.0.1:0", "--start", "air"])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut out = std::io::BufReader::new(child.stdout.take().unwrap());
-    let mut first = String::new();
-    out.read_line(&mut first).unwrap();
-    let addr = first.split("tcp://").nth(1).and_then(|r| r.split_whitespace().next()).unwrap().to_string();
+    use std::io::Read;
+    let (child, _out, addr) = listening(&["sitl", "px4", "--listen", "127.0.0.1:0", "--start", "air"], "tcp", true);
     {
         let mut s = std::net::TcpStream::connect(&addr).unwrap();
         let mut buf = [0u8; 64];
