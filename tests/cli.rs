@@ -134,6 +134,15 @@ fn batch_runs_in_parallel_and_summarises() {
     assert!(
         lines[1].starts_with("slow,true") && lines[2].starts_with("fast,true") && lines[3].starts_with("windy,true")
     );
+    // the SAS flies single runs only: asked of a batch, refused, nothing written
+    let o = x2c()
+        .args(["run", "--sas", "--batch", list.to_str().unwrap(), "--out"])
+        .arg(tmp.path().join("sas.csv"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--sas flies a single run"));
+    assert!(!tmp.path().join("sas.csv").exists());
 }
 
 #[test]

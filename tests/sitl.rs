@@ -430,3 +430,64 @@ fn walk(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
     }
     out
 }
+
+#[test]
+fn a_crash_under_sitl_is_reported_and_the_next_packet_flies_again() {
+    // low, and full nose-down elevator: into the ground
+    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
+    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
+    let cond = x2c::session::Condition { altitude_m: Some(10.0), ..Default::default() }; // 6 m above the field
+    let start = start_point(&ac, &cfg, StartKind::Trim, None, &cond, None).unwrap();
+    let mut ap = ArduPilot::new(&ac, cfg, start, ServoMap::ardupilot_default(), ideal());
+    let mut stopped = None;
+    for k in 0..1200u32 {
+        let h = ap.handle(&packet(k, 120, [1500, 1100, 1500, 1500]), &mut NoSink);
+        if let Some(s) = h.stopped {
+            stopped = Some((k, s, h.warning));
+            break;
+        }
+    }
+    let (k, stop, warning) = stopped.expect("a dive from 20 ft ends on the ground within 10 s");
+    assert!(warning.is_some_and(|w| !w.is_empty()));
+    println!("FIGURE sitl: the dive from 20 ft stopped at frame {k}: {stop}");
+    // the next packet starts the flight again, from the start
+    let h = ap.handle(&packet(k + 1, 120, [1500; 4]), &mut NoSink);
+    assert!(h.warning.unwrap().contains("starts again after the stop"));
+    assert!((json(&h.reply.unwrap())["timestamp"].as_f64().unwrap() - 1.0 / 120.0).abs() < 1e-12);
+}
+
+#[test]
+fn px4_is_sent_only_the_sensors_that_are_on() {
+    use mavlink::dialects::common::MavMessage;
+    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
+    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 250.0);
+    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let origin = x2c::geodetic::FlatEarthOrigin { lat_rad: 0.0, lon_rad: 0.0, alt_m: 0.0, heading_rad: 0.0 };
+    let spec = x2c::sim::sensors::SensorSpec {
+        gps: None,
+        mag_field_ned_gauss: None,
+        ..x2c::sim::sensors::SensorSpec::ideal([0.279, 0.048, 0.21])
+    };
+    let sensors = x2c::sim::sensors::Sensors::new(spec, origin, 0.0);
+    let mut px4 = x2c::session::sitl::Px4::new(&ac, cfg, start, sensors);
+    let mut kinds = std::collections::BTreeMap::new();
+    for _ in 0..50 {
+        for m in px4.messages() {
+            if let MavMessage::HIL_SENSOR(s) = &m {
+                // every group but the magnetometer's
+                assert_eq!(s.fields_updated.bits(), 0x1FFF & !0x1C0);
+            }
+            *kinds.entry(format!("{:?}", std::mem::discriminant(&m))).or_insert(0) += 1;
+        }
+        px4.step(&mut NoSink).unwrap();
+    }
+    // HIL_SENSOR and the truth each step, no HIL_GPS
+    assert_eq!(kinds.len(), 2, "{kinds:?}");
+    assert!(kinds.values().all(|&n| n == 50), "{kinds:?}");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
+        .args(["sitl", "px4", "--listen", "127.0.0.1:0", "--sensor-off", "gps,sonar"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("sonar"));
+}

@@ -105,10 +105,9 @@ pub fn run(a: ModesArgs) -> Result<u8> {
     };
     let mut lin = linearize(&ac, &cfg, &tp.state, &tp.controls);
     if let Some(sas) = super::sas(&ac, a.sas)? {
-        // the augmented aircraft: u = u_trim + K x
         use x2c::sim::control::Controller;
         if let Some(k) = sas.gain_matrix() {
-            lin.a += x2c::fmath::matmul(&lin.b, &k);
+            lin = lin.closed_loop(&k);
         }
         if !a.json {
             println!("With the {}", sas.describe());

@@ -113,6 +113,20 @@ struct SensorArgs {
     /// The sensor noise's seed: the same seed gives the same readings on every machine.
     #[arg(long, default_value_t = 1)]
     sensor_seed: u64,
+    /// Sensors to switch off, e.g. `--sensor-off gps,mag` (a GPS outage, no compass). PX4 is
+    /// then sent HIL_SENSOR without their groups and no HIL_GPS; ArduPilot gets the truth for an
+    /// IMU or a pitot that is off.
+    #[arg(long, value_enum, value_delimiter = ',', value_name = "SENSOR,...")]
+    sensor_off: Vec<SensorKind>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum SensorKind {
+    Imu,
+    Baro,
+    Pitot,
+    Gps,
+    Mag,
 }
 
 impl SensorArgs {
@@ -132,22 +146,23 @@ impl SensorArgs {
         if !(self.gps_rate_hz >= 1.0 && self.gps_rate_hz <= 50.0) {
             bail!("--gps-rate-hz {}: must be in 1..50", self.gps_rate_hz);
         }
+        let on = |k: SensorKind| !self.sensor_off.contains(&k);
         Ok(SensorSpec {
-            imu: Some(ImuSpec {
+            imu: on(SensorKind::Imu).then_some(ImuSpec {
                 gyro_bias_rps: three(&self.gyro_bias_dps, "--gyro-bias-dps")?.map(f64::to_radians),
                 gyro_noise_rps: sigma(self.gyro_noise_dps, "--gyro-noise-dps")?.to_radians(),
                 accel_bias_mps2: three(&self.accel_bias_mps2, "--accel-bias-mps2")?,
                 accel_noise_mps2: sigma(self.accel_noise_mps2, "--accel-noise-mps2")?,
             }),
-            baro_noise_pa: Some(sigma(self.baro_noise_pa, "--baro-noise-pa")?),
-            pitot_noise_pa: Some(sigma(self.pitot_noise_pa, "--pitot-noise-pa")?),
-            gps: Some(GpsSpec {
+            baro_noise_pa: on(SensorKind::Baro).then_some(sigma(self.baro_noise_pa, "--baro-noise-pa")?),
+            pitot_noise_pa: on(SensorKind::Pitot).then_some(sigma(self.pitot_noise_pa, "--pitot-noise-pa")?),
+            gps: on(SensorKind::Gps).then_some(GpsSpec {
                 rate_hz: self.gps_rate_hz,
                 horizontal_noise_m: sigma(h, "--gps-noise-m")?,
                 vertical_noise_m: sigma(v, "--gps-noise-m")?,
                 velocity_noise_mps: sigma(self.gps_velocity_noise_mps, "--gps-velocity-noise-mps")?,
             }),
-            mag_field_ned_gauss: Some(three(&self.mag_ned_gauss, "--mag-ned-gauss")?),
+            mag_field_ned_gauss: on(SensorKind::Mag).then_some(three(&self.mag_ned_gauss, "--mag-ned-gauss")?),
             seed: self.sensor_seed,
         })
     }

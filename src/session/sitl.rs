@@ -379,7 +379,7 @@ pub fn serve_px4(
     stop: &std::sync::atomic::AtomicBool,
     warn: &mut dyn FnMut(&str),
 ) -> std::io::Result<Served> {
-    use mavlink::dialects::common::MavMessage;
+    use crate::peers::px4::Heard;
     use std::time::Duration;
     let mut served = Served { replies: 0, warnings: Vec::new(), t_end_s: 0.0, crashes: 0 };
     // wait for PX4 without blocking a stop (Ctrl-C)
@@ -400,22 +400,11 @@ pub fn serve_px4(
     stream.set_nodelay(true)?;
     // a PX4 that stops reading must not hold the loop for ever
     stream.set_write_timeout(Some(Duration::from_secs(1)))?;
-    let mut reader = mavlink::MavlinkReader::new(stream.try_clone()?);
-    let mut writer = std::io::BufWriter::new(stream.try_clone()?);
-    let header = mavlink::MavHeader { system_id: 1, component_id: 1, sequence: 0 };
-    let mut seq = 0u8;
+    let mut link = crate::peers::px4::Link::new(stream.try_clone()?, stream.try_clone()?);
     let mut quiet_warned = false;
     while !stop.load(std::sync::atomic::Ordering::Relaxed) {
         let sent_t_us = px4.time_us();
-        for m in px4.messages() {
-            let h = mavlink::MavHeader { sequence: seq, ..header };
-            seq = seq.wrapping_add(1);
-            if let Err(e) = mavlink::write_v2_msg(&mut writer, h, &m) {
-                served.say(warn, &format!("PX4 disconnected ({e})"));
-                return Ok(served);
-            }
-        }
-        if let Err(e) = std::io::Write::flush(&mut writer) {
+        if let Err(e) = link.send(&px4.messages()) {
             served.say(warn, &format!("PX4 disconnected ({e})"));
             return Ok(served);
         }
@@ -424,38 +413,23 @@ pub fn serve_px4(
         // the sensors just sent (PX4 stamps them with that time), dropping older ones queued
         // while x2c ran free
         stream.set_read_timeout(Some(Duration::from_millis(if px4.lockstep { 1000 } else { 1 })))?;
-        loop {
-            match reader.read_any_message::<MavMessage>() {
-                Ok((_, MavMessage::HIL_ACTUATOR_CONTROLS(c))) => {
-                    if px4.lockstep && c.time_usec < sent_t_us {
-                        continue;
-                    }
-                    if !px4.lockstep && quiet_warned {
-                        let w = "PX4 answers again: lockstep".to_string();
-                        served.say(warn, &w);
-                    }
-                    px4.actuators(&c.controls);
-                    break;
+        match link.controls(if px4.lockstep { sent_t_us } else { 0 }) {
+            Heard::Controls(c) => {
+                if !px4.lockstep && quiet_warned {
+                    served.say(warn, "PX4 answers again: lockstep");
                 }
-                Ok(_) => continue,
-                Err(mavlink::error::MessageReadError::Io(e))
-                    if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) =>
-                {
-                    if px4.lockstep {
-                        // PX4 paused or stopped: run free (polling) until its controls return
-                        px4.lockstep = false;
-                        quiet_warned = true;
-                        let w = "no HIL_ACTUATOR_CONTROLS for 1 s: running free on the last until PX4 answers again"
-                            .to_string();
-                        served.say(warn, &w);
-                    }
-                    break;
-                }
-                Err(mavlink::error::MessageReadError::Io(e)) => {
-                    served.say(warn, &format!("PX4 disconnected ({e})"));
-                    return Ok(served);
-                }
-                Err(_) => continue,
+                px4.actuators(&c);
+            }
+            Heard::Quiet if px4.lockstep => {
+                // PX4 paused or stopped: run free (polling) until its controls return
+                px4.lockstep = false;
+                quiet_warned = true;
+                served.say(warn, "no HIL_ACTUATOR_CONTROLS for 1 s: running free on the last until PX4 answers again");
+            }
+            Heard::Quiet => {}
+            Heard::Gone(e) => {
+                served.say(warn, &format!("PX4 disconnected ({e})"));
+                return Ok(served);
             }
         }
         if let Err(s) = px4.step(sinks) {

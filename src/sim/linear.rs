@@ -26,6 +26,14 @@ pub struct Linear {
     pub b: DMatrix<f64>,
 }
 
+impl Linear {
+    /// The aircraft under the static state feedback `u = u_trim + K x` (`k`: NU x NX, the
+    /// shipped SAS's [`super::control::Controller::gain_matrix`]): `A + B K`.
+    pub fn closed_loop(&self, k: &DMatrix<f64>) -> Linear {
+        Linear { a: &self.a + crate::fmath::matmul(&self.b, k), b: self.b.clone() }
+    }
+}
+
 /// The engine's state: the thrust lag's output, or the shaft speed.
 fn engine_state(ac: &Aircraft, s: &State) -> f64 {
     if ac.propulsion.powerplant().is_some() { s.power.shaft_rad_s } else { s.thrust_n }

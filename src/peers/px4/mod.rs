@@ -135,9 +135,106 @@ pub fn controls(c: &[f32; 16], limits: &ControlLimits, last: &Controls) -> Contr
     out
 }
 
+/// What [`Link::controls`] heard.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Heard {
+    /// HIL_ACTUATOR_CONTROLS' outputs.
+    Controls([f32; 16]),
+    /// Nothing before the stream's read timeout.
+    Quiet,
+    /// The stream ended or failed: PX4 is gone.
+    Gone(String),
+}
+
+/// x2c's end of PX4's MAVLink stream: messages out (MAVLink 2, system 1, component 1), actuator
+/// controls in. The stream's timeouts are the caller's.
+pub struct Link<R: std::io::Read, W: std::io::Write> {
+    reader: mavlink::MavlinkReader<R>,
+    writer: std::io::BufWriter<W>,
+    sequence: u8,
+}
+
+impl<R: std::io::Read, W: std::io::Write> Link<R, W> {
+    /// A link reading from `reader` and writing to `writer` (the two halves of one stream).
+    pub fn new(reader: R, writer: W) -> Self {
+        Link { reader: mavlink::MavlinkReader::new(reader), writer: std::io::BufWriter::new(writer), sequence: 0 }
+    }
+
+    /// Writes `messages` and flushes them; an error means PX4 is gone.
+    pub fn send(&mut self, messages: &[MavMessage]) -> Result<(), String> {
+        for m in messages {
+            let h = mavlink::MavHeader { system_id: 1, component_id: 1, sequence: self.sequence };
+            self.sequence = self.sequence.wrapping_add(1);
+            mavlink::write_v2_msg(&mut self.writer, h, m).map_err(|e| e.to_string())?;
+        }
+        std::io::Write::flush(&mut self.writer).map_err(|e| e.to_string())
+    }
+
+    /// Reads up to the next HIL_ACTUATOR_CONTROLS stamped at `since_us` or later (PX4 stamps
+    /// them with the time of the sensors it answers; older ones, queued while the simulation
+    /// ran free, are dropped), skipping every other message and any frame that does not parse.
+    pub fn controls(&mut self, since_us: u64) -> Heard {
+        use mavlink::error::MessageReadError;
+        loop {
+            match self.reader.read_any_message::<MavMessage>() {
+                Ok((_, MavMessage::HIL_ACTUATOR_CONTROLS(c))) if c.time_usec >= since_us => {
+                    return Heard::Controls(c.controls);
+                }
+                Ok(_) => continue,
+                Err(MessageReadError::Io(e))
+                    if matches!(e.kind(), std::io::ErrorKind::WouldBlock | std::io::ErrorKind::TimedOut) =>
+                {
+                    return Heard::Quiet;
+                }
+                Err(MessageReadError::Io(e)) => return Heard::Gone(e.to_string()),
+                Err(_) => continue,
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn controls_at(time_usec: u64, aileron: f32) -> MavMessage {
+        let mut controls = [0.0; 16];
+        controls[6] = aileron;
+        MavMessage::HIL_ACTUATOR_CONTROLS(mavlink::dialects::common::HIL_ACTUATOR_CONTROLS_DATA {
+            time_usec,
+            controls,
+            ..Default::default()
+        })
+    }
+
+    #[test]
+    fn the_link_takes_the_controls_of_the_sensors_sent_and_drops_older_ones() {
+        // what PX4 queued while x2c ran free (stamped 4000 and 8000 us), its heartbeat, a
+        // corrupt frame, then its answer to the sensors of 12000 us
+        let mut wire = Vec::new();
+        let mut peer = Link::new(std::io::empty(), &mut wire);
+        let heartbeat = MavMessage::HEARTBEAT(mavlink::dialects::common::HEARTBEAT_DATA::default());
+        peer.send(&[controls_at(4000, 0.1), controls_at(8000, 0.2), heartbeat]).unwrap();
+        drop(peer);
+        wire.extend_from_slice(&[0xFD, 3, 0, 0, 0, 1, 1, 0xFF, 0xFF, 0xFF, 1, 2, 3, 0, 0]);
+        let mut peer = Link::new(std::io::empty(), &mut wire);
+        peer.send(&[controls_at(12_000, 0.3)]).unwrap();
+        drop(peer);
+        let mut link = Link::new(wire.as_slice(), std::io::sink());
+        assert_eq!(link.controls(12_000), Heard::Controls(controls_at_array(0.3)));
+        // then the stream ends: PX4 is gone
+        assert!(matches!(link.controls(16_000), Heard::Gone(_)));
+        // free-running, any stamp is taken
+        let mut wire = Vec::new();
+        Link::new(std::io::empty(), &mut wire).send(&[controls_at(4000, 0.1)]).unwrap();
+        assert_eq!(Link::new(wire.as_slice(), std::io::sink()).controls(0), Heard::Controls(controls_at_array(0.1)));
+    }
+
+    fn controls_at_array(aileron: f32) -> [f32; 16] {
+        let mut c = [0.0; 16];
+        c[6] = aileron;
+        c
+    }
 
     #[test]
     fn sensor_messages_flag_whole_groups_and_round_trip() {
