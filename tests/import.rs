@@ -17,6 +17,9 @@ fn import_to(src: &Path, out: &Path) -> std::process::Output {
 
 fn owned_files(dir: &Path) -> Vec<String> {
     let mut v = vec!["aircraft.toml".to_string()];
+    if dir.join("surfaces.toml").exists() {
+        v.push("surfaces.toml".to_string());
+    }
     let mut t: Vec<String> = std::fs::read_dir(dir.join("tables"))
         .unwrap()
         .map(|e| format!("tables/{}", e.unwrap().file_name().to_string_lossy()))

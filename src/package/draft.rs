@@ -284,6 +284,10 @@ pub fn from_draft(
         order_fresh(root);
     }
     files.insert(0, (PathBuf::from(AIRCRAFT_TOML), doc.to_string()));
+    if !d.surfaces.is_empty() {
+        let name = if d.geometry_name.is_empty() { &d.jid } else { &d.geometry_name };
+        files.push((PathBuf::from(super::surfaces::SURFACES_TOML), super::surfaces::surfaces_toml(name, &d.surfaces)));
+    }
     Ok(PackageFiles { files })
 }
 

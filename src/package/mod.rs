@@ -11,6 +11,7 @@ mod load;
 mod propulsion;
 pub mod schema;
 mod stall;
+pub mod surfaces;
 pub mod tables;
 pub mod validate;
 pub mod write;
@@ -197,6 +198,17 @@ impl Package {
     pub fn read_file(&self, rel: &Path) -> std::io::Result<String> {
         let p = self.dir.join(rel);
         if self.dir == Path::new(EMBEDDED_LABEL) { read_embedded(&p) } else { std::fs::read_to_string(p) }
+    }
+
+    /// The lifting surfaces of `surfaces.toml` (kept by `x2c import` from Tornado's `geo`), or
+    /// `None` for a package without one.
+    pub fn surfaces(&self) -> Result<Option<Vec<surfaces::Surface>>, PackageError> {
+        let rel = Path::new(surfaces::SURFACES_TOML);
+        match self.read_file(rel) {
+            Ok(text) => surfaces::parse(&self.dir.join(rel), &text).map(Some),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(source) => Err(PackageError::Io { path: self.dir.join(rel), source }),
+        }
     }
 
     /// Whether this is the embedded default.

@@ -216,3 +216,35 @@ pub(crate) fn columns(s: &SweepFile) -> Result<Vec<ColumnDerivative>, ImportErro
         })
         .collect())
 }
+
+/// Tornado's wings in body axes from the moment reference point `reference_m` (Tornado's axes;
+/// the geometry origin without one): x forward, y starboard, z down. The angles keep their
+/// senses (sweep positive tip aft, dihedral positive tip up, twist positive nose up).
+pub(crate) fn surfaces(wings: &[crate::TornadoWing], reference_m: Option<[f64; 3]>) -> Vec<crate::Surface> {
+    let r = reference_m.unwrap_or([0.0; 3]);
+    wings
+        .iter()
+        .map(|w| crate::Surface {
+            symmetric: w.symmetric,
+            // + 0.0: no negative zeros in the package
+            apex_m: [-(w.apex_m[0] - r[0]) + 0.0, w.apex_m[1] - r[1] + 0.0, -(w.apex_m[2] - r[2]) + 0.0],
+            root_chord_m: w.root_chord_m,
+            partitions: w
+                .partitions
+                .iter()
+                .map(|p| crate::Partition {
+                    span_m: p.span_m,
+                    taper: p.taper,
+                    sweep_rad: p.sweep_rad,
+                    dihedral_rad: p.dihedral_rad,
+                    twist_rad: p.twist_rad,
+                    airfoil: p.foil.clone(),
+                    flap: p
+                        .flap
+                        .as_ref()
+                        .map(|f| crate::Flap { chord_fraction: f.chord_fraction, symmetric: f.symmetric }),
+                })
+                .collect(),
+        })
+        .collect()
+}

@@ -13,11 +13,13 @@
 mod convert;
 mod discover;
 mod error;
+mod geometry;
 mod kind;
 mod sweep;
 
 pub use discover::{Discovery, IgnoredFile, discover};
 pub use error::{ImportError, ImportErrorKind};
+pub use geometry::{GeoError, TornadoFlap, TornadoPartition, TornadoWing, read_geometry, wing_area_m2};
 pub use kind::SweepKind;
 pub use sweep::{Condition, SweepFile, read_sweep};
 pub use vocab::{Coefficient, Reference, Variable};
@@ -62,6 +64,48 @@ pub struct ColumnDerivative {
     pub source: PathBuf,
 }
 
+/// A trailing-edge flap over its partition's whole span.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Flap {
+    /// Its chord as a fraction of the local chord, from the trailing edge.
+    pub chord_fraction: f64,
+    /// Deflected alike on the mirrored half (a flap, an elevator), or opposite (an aileron).
+    pub symmetric: bool,
+}
+
+/// One partition of a lifting surface: a straight-tapered panel from its root chord to its tip
+/// chord, both streamwise.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Partition {
+    /// Span along the dihedral \[m\] (the tip is `span cos(dihedral)` outboard).
+    pub span_m: f64,
+    /// Tip chord over root chord.
+    pub taper: f64,
+    /// Quarter-chord sweep, positive with the tip aft \[rad\].
+    pub sweep_rad: f64,
+    /// Dihedral, positive with the tip up \[rad\].
+    pub dihedral_rad: f64,
+    /// Twist at the root and the tip about the local quarter chord, positive nose up \[rad\].
+    pub twist_rad: [f64; 2],
+    /// The airfoils at the root and the tip (a NACA four-digit designation, `0` for a flat plate).
+    pub airfoil: [String; 2],
+    /// Its flap.
+    pub flap: Option<Flap>,
+}
+
+/// A lifting surface (Tornado's "wing": a wing, a tail, a fin).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Surface {
+    /// Mirrored in the plane of symmetry.
+    pub symmetric: bool,
+    /// The root chord's leading edge, body axes from the moment reference point \[m\].
+    pub apex_m: [f64; 3],
+    /// The root chord \[m\].
+    pub root_chord_m: f64,
+    /// Root to tip.
+    pub partitions: Vec<Partition>,
+}
+
 /// Everything the importer learned, in body axes and SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Draft {
@@ -79,6 +123,9 @@ pub struct Draft {
     pub moment_reference_m: Option<[f64; 3]>,
     /// The centre the rate sweeps rotated about (`geo.CG`), same axes \[m\].
     pub rotation_centre_m: Option<[f64; 3]>,
+    /// The lifting surfaces (the alpha file's `geo`) in body axes, from the moment reference
+    /// point; empty when the file has no usable `geo` (a warning says why).
+    pub surfaces: Vec<Surface>,
     /// The converted tables, in a fixed order (alpha, beta, controls, rates).
     pub groups: Vec<TableGroup>,
     /// Tornado's own derivative columns.
@@ -140,6 +187,18 @@ pub fn build_draft(jid: &str, sweeps: &[SweepFile], mut warnings: Vec<String>) -
             ));
         }
     }
+    let surfaces = match &alpha.geometry {
+        None => {
+            warnings.push("no geo in the alpha sweep: the package gets no lifting geometry (no 3-D model)".into());
+            Vec::new()
+        }
+        Some(Err(e)) => {
+            warnings
+                .push(format!("{}: {e}: the package gets no lifting geometry (no 3-D model)", alpha.path.display()));
+            Vec::new()
+        }
+        Some(Ok(wings)) => convert::surfaces(wings, alpha.ref_point_m),
+    };
     let absent: Vec<Variable> =
         Variable::SWEPT.iter().copied().filter(|v| !groups.iter().any(|g| g.variable == *v)).collect();
     for v in &absent {
@@ -152,6 +211,7 @@ pub fn build_draft(jid: &str, sweeps: &[SweepFile], mut warnings: Vec<String>) -
         condition,
         moment_reference_m: alpha.ref_point_m,
         rotation_centre_m: alpha.rotation_centre_m,
+        surfaces,
         groups,
         columns,
         absent,

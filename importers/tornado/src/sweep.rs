@@ -44,6 +44,8 @@ pub struct SweepFile {
     pub ref_point_m: Option<[f64; 3]>,
     /// `geo.CG`, the centre the rate sweeps rotate about, same axes \[m\].
     pub rotation_centre_m: Option<[f64; 3]>,
+    /// The lifting surfaces of `geo`, or what is wrong with them; `None` without a `geo`.
+    pub geometry: Option<Result<Vec<crate::geometry::TornadoWing>, crate::geometry::GeoError>>,
 }
 
 /// Reads and validates one sweep file.
@@ -174,6 +176,7 @@ pub fn from_mat(path: &Path, kind: SweepKind, file: &MatFile) -> Result<SweepFil
         fin_dihedrals_rad: geo.map(fin_dihedrals).unwrap_or_default(),
         ref_point_m: geo.and_then(|g| point(g, "ref_point")),
         rotation_centre_m: geo.and_then(|g| point(g, "CG")),
+        geometry: geo.map(crate::geometry::read_geometry),
     })
 }
 
