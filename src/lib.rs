@@ -12,6 +12,7 @@ pub mod fmath;
 pub mod geodetic;
 pub mod given;
 pub mod io;
+pub mod model;
 pub mod package;
 pub mod peers;
 pub mod pilot;
