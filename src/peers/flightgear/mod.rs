@@ -7,6 +7,7 @@
 //! - [`ctrls`]: FlightGear's own controls as a pilot input source;
 //! - [`script`]: the runfg.sh / runfg.bat launch scripts.
 
+pub mod ac3d;
 pub mod ctrls;
 pub mod display;
 pub mod net;
