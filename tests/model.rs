@@ -129,3 +129,39 @@ fn every_flap_is_a_part_hinged_on_its_hinge_line() {
         }
     }
 }
+
+#[test]
+fn export_flightgear_writes_the_aircraft_and_needs_the_geometry() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("fg");
+    let x2c = || std::process::Command::new(env!("CARGO_BIN_EXE_x2c"));
+    let o = x2c().args(["export", "flightgear", "--out"]).arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dir = out.join("Aircraft/x2c");
+    for f in ["Models/x2c.ac", "Models/x2c.xml", "x2c-set.xml"] {
+        assert!(dir.join(f).is_file(), "{f}");
+    }
+    let set = std::fs::read_to_string(dir.join("x2c-set.xml")).unwrap();
+    assert!(set.contains("<flight-model>null</flight-model>") && set.contains("x2c R/C field"));
+    // nothing is overwritten without --force
+    let o = x2c().args(["export", "flightgear", "--out"]).arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    // a package without its lifting geometry: a clear error
+    let pkg = tmp.path().join("nogeo");
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("aircraft/x2c");
+    copy_dir(&src, &pkg);
+    std::fs::remove_file(pkg.join("surfaces.toml")).unwrap();
+    let o = x2c().args(["export", "flightgear"]).arg(&pkg).arg("--out").arg(tmp.path().join("fg2")).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("has no surfaces.toml") && err.contains("x2c import"), "{err}");
+}
+
+fn copy_dir(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let p = e.unwrap().path();
+        let q = to.join(p.file_name().unwrap());
+        if p.is_dir() { copy_dir(&p, &q) } else { std::fs::copy(&p, &q).map(|_| ()).unwrap() }
+    }
+}

@@ -15,6 +15,31 @@ pub struct ExportArgs {
 #[derive(Debug, clap::Subcommand)]
 enum Format {
     Jsbsim(JsbsimArgs),
+    Flightgear(FlightgearArgs),
+}
+
+/// Write a FlightGear aircraft built from the package's own geometry: DIR/Aircraft/NAME/ with
+/// Models/NAME.ac (every lifting surface lofted from its airfoil, each control surface a separate
+/// part cut along its hinge line), Models/NAME.xml (the control surfaces turning about their
+/// hinges from the surface positions `x2c fly` sends) and NAME-set.xml (no flight model of
+/// FlightGear's: x2c flies it; a chase view, 100, and an R/C pilot's view from the field, 101).
+///
+/// The geometry is the package's surfaces.toml, which `x2c import` keeps from Tornado's geo.
+///
+/// Then: fgfs --fg-aircraft=DIR/Aircraft --aircraft=NAME --fdm=null --native-fdm=... (see
+/// `x2c fg-script`).
+///
+/// Example: x2c export flightgear --out fg
+#[derive(Debug, clap::Args)]
+struct FlightgearArgs {
+    #[command(flatten)]
+    package: super::PackageArg,
+    /// The directory to write Aircraft/NAME/ into (created if needed).
+    #[arg(long)]
+    out: PathBuf,
+    /// Overwrite existing files.
+    #[arg(long)]
+    force: bool,
 }
 
 /// Write a JSBSim aircraft: DIR/aircraft/NAME/NAME.xml (aerodynamics as JSBSim functions and
@@ -56,7 +81,10 @@ struct JsbsimArgs {
 }
 
 pub fn run(a: ExportArgs) -> Result<u8> {
-    let Format::Jsbsim(a) = a.format;
+    let a = match a.format {
+        Format::Jsbsim(a) => a,
+        Format::Flightgear(f) => return flightgear(f),
+    };
     let Some(sas_execrate) = x2c::peers::jsbsim::sas_execrate(a.fdm_rate_hz) else {
         bail!(
             "--fdm-rate-hz {}: give a whole multiple of x2c's {} Hz loop (120, 240, ... 2400), which the exported SAS holds over",
@@ -92,5 +120,41 @@ pub fn run(a: ExportArgs) -> Result<u8> {
     for c in export_caveats(&ac) {
         println!("note: {c}");
     }
+    Ok(0)
+}
+
+fn flightgear(a: FlightgearArgs) -> Result<u8> {
+    let pkg = super::load_package(a.package.package.as_deref())?;
+    let ac = super::load_aircraft(&pkg)?;
+    if !ac.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') || ac.name.is_empty() {
+        bail!("the package name `{}` cannot name a FlightGear aircraft (letters, digits, - and _)", ac.name);
+    }
+    let Some(surfaces) = pkg.surfaces()? else {
+        bail!(
+            "{} has no surfaces.toml, the lifting geometry the model is built from: re-import the Tornado files with this x2c (x2c import), which keeps their geo",
+            pkg.dir.display()
+        );
+    };
+    let parts = x2c::model::lifting_parts(&surfaces);
+    let i = &ac.initial;
+    let eye = x2c::peers::flightgear::aircraft::field_eye(
+        [i.lat_lon_rad[0].to_degrees(), i.lat_lon_rad[1].to_degrees()],
+        i.runway_heading_rad.to_degrees(),
+        i.field_elevation_m,
+    );
+    let dir = a.out.join("Aircraft").join(&ac.name);
+    let files =
+        x2c::peers::flightgear::aircraft::aircraft_files(&ac.name, &parts, &ac.controls, ac.reference.span_m, eye);
+    for (rel, _) in &files {
+        super::guard_overwrite(&dir.join(rel), a.force)?;
+    }
+    std::fs::create_dir_all(dir.join("Models"))?;
+    for (rel, text) in &files {
+        let p = dir.join(rel);
+        write_file_atomic(&p, text)?;
+        println!("Wrote {}", p.display());
+    }
+    let moving = parts.iter().filter(|p| matches!(p.motion, x2c::model::Motion::Hinged { .. })).count();
+    println!("  {} parts from {} lifting surfaces, {moving} of them control surfaces", parts.len(), surfaces.len());
     Ok(0)
 }

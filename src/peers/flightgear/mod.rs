@@ -8,6 +8,7 @@
 //! - [`script`]: the runfg.sh / runfg.bat launch scripts.
 
 pub mod ac3d;
+pub mod aircraft;
 pub mod ctrls;
 pub mod display;
 pub mod net;

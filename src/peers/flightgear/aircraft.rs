@@ -1,0 +1,235 @@
+//! The package as a FlightGear aircraft directory `Aircraft/NAME/`: `Models/NAME.ac` (the
+//! model's parts, [`super::ac3d`]), `Models/NAME.xml` (the animations: every flap turning about
+//! its hinge line from the surface positions x2c sends in FGNetFDM) and `NAME-set.xml` (no
+//! flight model of FlightGear's own: x2c flies it; a chase view and an R/C pilot's field view).
+//!
+//! FGNetFDM's surfaces reach FlightGear as `/surface-positions/elevator-pos-norm`,
+//! `left-aileron-pos-norm`, `right-aileron-pos-norm` and `rudder-pos-norm`, with x2c's signs
+//! turned into FlightGear's ([`super::display::surfaces_to_fg`]): elevator +1 trailing edge
+//! down, aileron +1 rolling right, rudder +1 nose right, each side scaled to its own limit.
+
+use crate::model::{Motion, Part};
+use crate::sim::aircraft::ControlLimits;
+use std::fmt::Write;
+use std::path::PathBuf;
+
+/// What a flap is: which surface position turns it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlapControl {
+    /// An elevator (a symmetric flap on a surface other than the first, the main wing).
+    Elevator,
+    /// An aileron (an antisymmetric flap).
+    Aileron,
+    /// A rudder (a flap on a surface within 30 deg of vertical).
+    Rudder,
+    /// A flap on the main wing: x2c has no flap control; it stays at zero.
+    Flap,
+}
+
+/// Which control turns a part, by its surface's attitude and its deflection.
+pub fn flap_control(part: &Part) -> Option<FlapControl> {
+    let Motion::Hinged { symmetric, .. } = part.motion else { return None };
+    let n = part.plane_normal;
+    Some(if n[2].abs() < 0.5 {
+        // the plane's normal lies near horizontal: the surface stands near vertical
+        FlapControl::Rudder
+    } else if !symmetric {
+        FlapControl::Aileron
+    } else if part.surface > 0 {
+        FlapControl::Elevator
+    } else {
+        FlapControl::Flap
+    })
+}
+
+/// Body axes to FlightGear's model frame (x aft, y right, z up) \[m\].
+pub fn to_fg(b: [f64; 3]) -> [f64; 3] {
+    [-b[0] + 0.0, b[1] + 0.0, -b[2] + 0.0]
+}
+
+/// The property and the angles (deg, about the hinge axis from its first point to its second,
+/// right-handed) at the property's -1 and +1 for a part turned by `control`, or `None` for a
+/// flap no control moves.
+fn animation(part: &Part, control: FlapControl, l: &ControlLimits) -> Option<(&'static str, [f64; 2])> {
+    let Motion::Hinged { hinge_m, .. } = part.motion else { return None };
+    let axis = [hinge_m[1][0] - hinge_m[0][0], hinge_m[1][1] - hinge_m[0][1], hinge_m[1][2] - hinge_m[0][2]];
+    let deg = |r: f64| r.to_degrees();
+    // a right-handed turn about an axis pointing right (+y) puts the trailing edge down; about
+    // one pointing up (-z), it moves the trailing edge right
+    let te_down = axis[1].signum();
+    let te_right = (-axis[2]).signum();
+    Some(match control {
+        // FlightGear's +1: x2c's elevator at its positive limit (trailing edge down)
+        FlapControl::Elevator => (
+            "surface-positions/elevator-pos-norm",
+            [te_down * deg(l.elevator_rad[0]), te_down * deg(l.elevator_rad[1])],
+        ),
+        // the right aileron's +1 is x2c's aileron at its positive limit (right trailing edge
+        // down); the left aileron's +1 is x2c's negative limit, which raises the right one and
+        // lowers the left one by as much
+        FlapControl::Aileron if !part.mirrored => (
+            "surface-positions/right-aileron-pos-norm",
+            [te_down * deg(l.aileron_rad[0]), te_down * deg(l.aileron_rad[1])],
+        ),
+        FlapControl::Aileron => (
+            "surface-positions/left-aileron-pos-norm",
+            [te_down * -deg(l.aileron_rad[1]), te_down * -deg(l.aileron_rad[0])],
+        ),
+        // FlightGear's +1 (nose right): x2c's rudder at its negative limit, trailing edge right
+        FlapControl::Rudder => {
+            ("surface-positions/rudder-pos-norm", [te_right * -deg(l.rudder_rad[1]), te_right * -deg(l.rudder_rad[0])])
+        }
+        FlapControl::Flap => return None,
+    })
+}
+
+fn xml_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// `Models/NAME.xml`: the AC3D file and an animation per moving part.
+pub fn model_xml(name: &str, parts: &[Part], limits: &ControlLimits) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<?xml version=\"1.0\"?>\n<!-- Written by x2c export flightgear: the model of {} -->",
+        xml_escape(name)
+    );
+    let _ = writeln!(s, "<PropertyList>\n  <path>{}.ac</path>", xml_escape(name));
+    for p in parts {
+        let Some(control) = flap_control(p) else { continue };
+        let Some((prop, [at_minus, at_plus])) = animation(p, control, limits) else { continue };
+        let Motion::Hinged { hinge_m, .. } = p.motion else { continue };
+        let (a, b) = (to_fg(hinge_m[0]), to_fg(hinge_m[1]));
+        let _ = writeln!(
+            s,
+            "  <animation>\n    <type>rotate</type>\n    <object-name>{}</object-name>",
+            xml_escape(&p.name)
+        );
+        let _ = writeln!(s, "    <property>{prop}</property>");
+        let _ = writeln!(
+            s,
+            "    <interpolation>\n      <entry><ind>-1</ind><dep>{at_minus:.4}</dep></entry>\n      <entry><ind>0</ind><dep>0</dep></entry>\n      <entry><ind>1</ind><dep>{at_plus:.4}</dep></entry>\n    </interpolation>"
+        );
+        let _ = writeln!(
+            s,
+            "    <axis>\n      <x1-m>{:.6}</x1-m><y1-m>{:.6}</y1-m><z1-m>{:.6}</z1-m>\n      <x2-m>{:.6}</x2-m><y2-m>{:.6}</y2-m><z2-m>{:.6}</z2-m>\n    </axis>\n  </animation>",
+            a[0], a[1], a[2], b[0], b[1], b[2]
+        );
+    }
+    s.push_str("</PropertyList>\n");
+    s
+}
+
+/// Where the R/C pilot stands: `FIELD_VIEW_SIDE_M` to the left of the runway's start and
+/// `FIELD_VIEW_BEHIND_M` behind it, eyes 1.7 m above the field.
+pub const FIELD_VIEW_BEHIND_M: f64 = 30.0;
+/// See [`FIELD_VIEW_BEHIND_M`].
+pub const FIELD_VIEW_SIDE_M: f64 = 40.0;
+
+/// The R/C pilot's eye: latitude, longitude \[deg\] and altitude \[ft\] of the point
+/// [`FIELD_VIEW_SIDE_M`] left of and [`FIELD_VIEW_BEHIND_M`] behind the start at
+/// `lat_lon_deg` facing `heading_deg`, 1.7 m above the field at `field_elevation_m`.
+pub fn field_eye(lat_lon_deg: [f64; 2], heading_deg: f64, field_elevation_m: f64) -> [f64; 3] {
+    let (sh, ch) = heading_deg.to_radians().sin_cos();
+    // north and east of the eye from the start: behind (-heading) and to the left (-90 deg)
+    let north = -FIELD_VIEW_BEHIND_M * ch + FIELD_VIEW_SIDE_M * sh;
+    let east = -FIELD_VIEW_BEHIND_M * sh - FIELD_VIEW_SIDE_M * ch;
+    let r = 6_371_000.0;
+    let lat = lat_lon_deg[0] + (north / r).to_degrees();
+    let lon = lat_lon_deg[1] + (east / (r * lat_lon_deg[0].to_radians().cos())).to_degrees();
+    [lat, lon, (field_elevation_m + 1.7) / crate::units::M_PER_FT]
+}
+
+/// `NAME-set.xml`: the model, no flight model of FlightGear's (x2c flies it over FGNetFDM), a
+/// chase view behind and above the aircraft (view 100), and the R/C field view (view 101): a
+/// fixed eye on the ground at `eye` (latitude, longitude in deg, altitude in ft), looking at
+/// the aircraft.
+pub fn set_xml(name: &str, span_m: f64, eye: [f64; 3]) -> String {
+    let n = xml_escape(name);
+    let chase_m = (3.0 * span_m).max(5.0);
+    format!(
+        "<?xml version=\"1.0\"?>\n<!-- Written by x2c export flightgear. -->\n<PropertyList>\n  <sim>\n    <description>{n} (x2c)</description>\n    <author>x2c export flightgear</author>\n    <flight-model>null</flight-model>\n    <model>\n      <path>Aircraft/{n}/Models/{n}.xml</path>\n    </model>\n    <x2c>\n      <field-eye>\n        <latitude-deg>{:.8}</latitude-deg>\n        <longitude-deg>{:.8}</longitude-deg>\n        <altitude-ft>{:.2}</altitude-ft>\n      </field-eye>\n    </x2c>\n    <view n=\"100\">\n      <name>x2c chase</name>\n      <type>lookat</type>\n      <internal>false</internal>\n      <config>\n        <from-model>true</from-model>\n        <at-model>true</at-model>\n        <x-offset-m>0</x-offset-m>\n        <y-offset-m>{:.2}</y-offset-m>\n        <z-offset-m>{chase_m:.2}</z-offset-m>\n        <default-field-of-view-deg>55</default-field-of-view-deg>\n      </config>\n    </view>\n    <view n=\"101\">\n      <name>x2c R/C field</name>\n      <type>lookat</type>\n      <internal>false</internal>\n      <config>\n        <from-model>false</from-model>\n        <at-model>true</at-model>\n        <eye-lat-deg-path>/sim/x2c/field-eye/latitude-deg</eye-lat-deg-path>\n        <eye-lon-deg-path>/sim/x2c/field-eye/longitude-deg</eye-lon-deg-path>\n        <eye-alt-ft-path>/sim/x2c/field-eye/altitude-ft</eye-alt-ft-path>\n        <default-field-of-view-deg>40</default-field-of-view-deg>\n      </config>\n    </view>\n  </sim>\n</PropertyList>\n",
+        eye[0],
+        eye[1],
+        eye[2],
+        0.25 * chase_m
+    )
+}
+
+/// The files of `Aircraft/NAME/` (relative paths, contents).
+pub fn aircraft_files(
+    name: &str,
+    parts: &[Part],
+    limits: &ControlLimits,
+    span_m: f64,
+    eye: [f64; 3],
+) -> Vec<(PathBuf, String)> {
+    vec![
+        (PathBuf::from(format!("Models/{name}.ac")), super::ac3d::ac3d(parts)),
+        (PathBuf::from(format!("Models/{name}.xml")), model_xml(name, parts, limits)),
+        (PathBuf::from(format!("{name}-set.xml")), set_xml(name, span_m, eye)),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_control_surface_has_its_animation() {
+        let pkg = crate::package::Package::embedded().unwrap();
+        let ac = pkg.aircraft().unwrap();
+        let parts = crate::model::lifting_parts(&pkg.surfaces().unwrap().unwrap());
+        let xml = model_xml("x2c", &parts, &ac.controls);
+        let mut seen = Vec::new();
+        for p in &parts {
+            match flap_control(p) {
+                None | Some(FlapControl::Flap) => assert!(!xml.contains(&format!("<object-name>{}<", p.name))),
+                Some(c) => {
+                    assert!(xml.contains(&format!("<object-name>{}</object-name>", p.name)), "{}", p.name);
+                    seen.push(c);
+                }
+            }
+        }
+        // the X-2C: two ailerons, two elevator halves, two rudders
+        for (c, n) in [(FlapControl::Aileron, 2), (FlapControl::Elevator, 2), (FlapControl::Rudder, 2)] {
+            assert_eq!(seen.iter().filter(|s| **s == c).count(), n, "{c:?}: {seen:?}");
+        }
+        for prop in ["elevator-pos-norm", "left-aileron-pos-norm", "right-aileron-pos-norm", "rudder-pos-norm"] {
+            assert!(xml.contains(&format!("<property>surface-positions/{prop}</property>")), "{prop}");
+        }
+    }
+
+    #[test]
+    fn the_field_eye_stands_behind_and_left_of_the_start() {
+        // facing east: behind is west, left is north
+        let [lat, lon, alt_ft] = field_eye([21.3, -157.9], 90.0, 4.0);
+        assert!(lat > 21.3 && lon < -157.9, "{lat} {lon}");
+        let north_m = (lat - 21.3).to_radians() * 6_371_000.0;
+        let east_m = (lon + 157.9).to_radians() * 6_371_000.0 * 21.3f64.to_radians().cos();
+        assert!((north_m - FIELD_VIEW_SIDE_M).abs() < 1e-6 && (east_m + FIELD_VIEW_BEHIND_M).abs() < 1e-6);
+        assert!((alt_ft * 0.3048 - 5.7).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_right_aileron_goes_down_with_positive_aileron_and_the_left_one_up() {
+        let pkg = crate::package::Package::embedded().unwrap();
+        let ac = pkg.aircraft().unwrap();
+        let parts = crate::model::lifting_parts(&pkg.surfaces().unwrap().unwrap());
+        let l = ac.controls;
+        for p in parts.iter().filter(|p| flap_control(p) == Some(FlapControl::Aileron)) {
+            let Some((prop, [lo, hi])) = animation(p, FlapControl::Aileron, &l) else { panic!() };
+            let Motion::Hinged { hinge_m, .. } = p.motion else { panic!() };
+            // the trailing-edge-down angle at FlightGear's +1 on each side
+            let down_at_plus = hi * (hinge_m[1][1] - hinge_m[0][1]).signum();
+            if p.mirrored {
+                // left +1: x2c's negative aileron, the left trailing edge down by its size
+                assert!(prop.contains("left") && (down_at_plus - (-l.aileron_rad[0]).to_degrees()).abs() < 1e-9);
+            } else {
+                assert!(prop.contains("right") && (down_at_plus - l.aileron_rad[1].to_degrees()).abs() < 1e-9);
+            }
+            assert!(lo * hi < 0.0, "one way and the other");
+        }
+    }
+}
