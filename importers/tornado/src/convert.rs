@@ -229,22 +229,7 @@ pub(crate) fn surfaces(wings: &[crate::TornadoWing], reference_m: Option<[f64; 3
             // + 0.0: no negative zeros in the package
             apex_m: [-(w.apex_m[0] - r[0]) + 0.0, w.apex_m[1] - r[1] + 0.0, -(w.apex_m[2] - r[2]) + 0.0],
             root_chord_m: w.root_chord_m,
-            partitions: w
-                .partitions
-                .iter()
-                .map(|p| crate::Partition {
-                    span_m: p.span_m,
-                    taper: p.taper,
-                    sweep_rad: p.sweep_rad,
-                    dihedral_rad: p.dihedral_rad,
-                    twist_rad: p.twist_rad,
-                    airfoil: p.foil.clone(),
-                    flap: p
-                        .flap
-                        .as_ref()
-                        .map(|f| crate::Flap { chord_fraction: f.chord_fraction, symmetric: f.symmetric }),
-                })
-                .collect(),
+            partitions: w.partitions.clone(),
         })
         .collect()
 }

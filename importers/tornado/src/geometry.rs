@@ -18,36 +18,6 @@ pub const MAX_WINGS: usize = 64;
 /// See [`MAX_WINGS`].
 pub const MAX_PARTITIONS: usize = 64;
 
-/// A trailing-edge flap over a whole partition.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TornadoFlap {
-    /// `fc`: its chord as a fraction of the local chord, from the trailing edge.
-    pub chord_fraction: f64,
-    /// `fsym`: deflected alike on the mirrored half (a flap, an elevator) or opposite (an
-    /// aileron).
-    pub symmetric: bool,
-}
-
-/// One partition, as Tornado gives it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TornadoPartition {
-    /// `b`, along the dihedral \[m\].
-    pub span_m: f64,
-    /// `T`, tip chord over root chord.
-    pub taper: f64,
-    /// `SW`, quarter-chord sweep (positive: the tip aft) \[rad\].
-    pub sweep_rad: f64,
-    /// `dihed` (positive: the tip up) \[rad\].
-    pub dihedral_rad: f64,
-    /// `TW(:,:,1)` and `TW(:,:,2)`, root and tip (positive: nose up) \[rad\].
-    pub twist_rad: [f64; 2],
-    /// `foil(:,:,1)` and `foil(:,:,2)`: a NACA four-digit designation, `0` for a flat plate, or
-    /// an airfoil file's name.
-    pub foil: [String; 2],
-    /// Its flap, if `flapped`.
-    pub flap: Option<TornadoFlap>,
-}
-
 /// One wing (a lifting surface: wing, tail, fin).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TornadoWing {
@@ -57,8 +27,8 @@ pub struct TornadoWing {
     pub apex_m: [f64; 3],
     /// `c`: the root chord \[m\].
     pub root_chord_m: f64,
-    /// Its partitions, root to tip.
-    pub partitions: Vec<TornadoPartition>,
+    /// Its partitions, root to tip (frame-free: the same in body axes).
+    pub partitions: Vec<crate::Partition>,
 }
 
 /// What is wrong with a `geo`: the field (MATLAB's 1-based indices) and why.
@@ -208,17 +178,17 @@ pub fn read_geometry(geo: &Array) -> Result<Vec<TornadoWing>, GeoError> {
                 if !(f > 0.0 && f < 1.0) {
                     return Err(fc.err(&at, format!("{f}: a flap's chord fraction must be between 0 and 1")));
                 }
-                Some(TornadoFlap { chord_fraction: f, symmetric: flag(&fsym, &at, fsym.at(&at)?)? })
+                Some(crate::Flap { chord_fraction: f, symmetric: flag(&fsym, &at, fsym.at(&at)?)? })
             } else {
                 None
             };
-            partitions.push(TornadoPartition {
+            partitions.push(crate::Partition {
                 span_m,
                 taper: tp,
                 sweep_rad,
                 dihedral_rad,
                 twist_rad,
-                foil: [foil(geo, s, t, 0), foil(geo, s, t, 1)],
+                airfoil: [foil(geo, s, t, 0), foil(geo, s, t, 1)],
                 flap,
             });
         }

@@ -19,7 +19,7 @@ mod sweep;
 
 pub use discover::{Discovery, IgnoredFile, discover};
 pub use error::{ImportError, ImportErrorKind};
-pub use geometry::{GeoError, TornadoFlap, TornadoPartition, TornadoWing, read_geometry, wing_area_m2};
+pub use geometry::{GeoError, TornadoWing, read_geometry, wing_area_m2};
 pub use kind::SweepKind;
 pub use sweep::{Condition, SweepFile, read_sweep};
 pub use vocab::{Coefficient, Reference, Variable};
