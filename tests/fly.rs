@@ -787,6 +787,23 @@ fn fg_script_writes_both_scripts_and_keeps_existing_ones() {
     assert!(common::x2c().args(["fg-script", "--out-dir"]).arg(d2.path()).status().unwrap().success());
     let sh2 = std::fs::read_to_string(d2.path().join("runfg.sh")).unwrap();
     assert!(sh2.contains("--lat=21.306803") && sh2.contains("--lon=-157.945850"), "{sh2}");
+    // by default the package's own model, exported beside the scripts, in the field view
+    let aircraft = std::path::absolute(d2.path().join("Aircraft")).unwrap();
+    for want in [
+        "--aircraft=x2c".to_string(),
+        format!("--fg-aircraft={}", aircraft.display()),
+        "--prop:/sim/current-view/view-number=9".into(),
+    ] {
+        assert!(sh2.contains(&want), "{want} missing in\n{sh2}");
+    }
+    assert!(aircraft.join("x2c/Models/x2c.ac").is_file() && aircraft.join("x2c/x2c-set.xml").is_file());
+    // a package without its geometry: FlightGear's c172p, with a warning
+    let d3 = tempfile::tempdir().unwrap();
+    let pkg = common::scratch_package(d3.path());
+    let o = common::x2c().arg("fg-script").arg(&pkg).arg("--out-dir").arg(d3.path().join("s")).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("has no surfaces.toml"));
+    assert!(std::fs::read_to_string(d3.path().join("s/runfg.sh")).unwrap().contains("--aircraft=c172p"));
     let again = common::x2c().args(["fg-script", "--out-dir"]).arg(d2.path()).output().unwrap();
     assert_eq!(again.status.code(), Some(2));
     assert_eq!(std::fs::read_to_string(d2.path().join("runfg.sh")).unwrap(), sh2);

@@ -123,18 +123,16 @@ pub fn run(a: ExportArgs) -> Result<u8> {
     Ok(0)
 }
 
-fn flightgear(a: FlightgearArgs) -> Result<u8> {
-    let pkg = super::load_package(a.package.package.as_deref())?;
-    let ac = super::load_aircraft(&pkg)?;
+/// The FlightGear aircraft files of the package (`Aircraft/NAME/` relative paths), or `None`
+/// when it has no lifting geometry (surfaces.toml).
+pub(super) fn fg_aircraft(
+    pkg: &x2c::package::Package,
+    ac: &x2c::sim::aircraft::Aircraft,
+) -> Result<Option<Vec<(PathBuf, String)>>> {
     if !ac.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') || ac.name.is_empty() {
         bail!("the package name `{}` cannot name a FlightGear aircraft (letters, digits, - and _)", ac.name);
     }
-    let Some(surfaces) = pkg.surfaces()? else {
-        bail!(
-            "{} has no surfaces.toml, the lifting geometry the model is built from: re-import the Tornado files with this x2c (x2c import), which keeps their geo",
-            pkg.dir.display()
-        );
-    };
+    let Some(surfaces) = pkg.surfaces()? else { return Ok(None) };
     let parts = x2c::model::lifting_parts(&surfaces);
     let i = &ac.initial;
     let eye = x2c::peers::flightgear::aircraft::field_eye(
@@ -142,19 +140,32 @@ fn flightgear(a: FlightgearArgs) -> Result<u8> {
         i.runway_heading_rad.to_degrees(),
         i.field_elevation_m,
     );
-    let dir = a.out.join("Aircraft").join(&ac.name);
-    let files =
-        x2c::peers::flightgear::aircraft::aircraft_files(&ac.name, &parts, &ac.controls, ac.reference.span_m, eye);
-    for (rel, _) in &files {
-        super::guard_overwrite(&dir.join(rel), a.force)?;
+    Ok(Some(x2c::peers::flightgear::aircraft::aircraft_files(&ac.name, &parts, &ac.controls, ac.reference.span_m, eye)))
+}
+
+/// Writes `files` under `dir`, none overwritten without `force`.
+pub(super) fn write_fg_aircraft(dir: &std::path::Path, files: &[(PathBuf, String)], force: bool) -> Result<()> {
+    for (rel, _) in files {
+        super::guard_overwrite(&dir.join(rel), force)?;
     }
     std::fs::create_dir_all(dir.join("Models"))?;
-    for (rel, text) in &files {
+    for (rel, text) in files {
         let p = dir.join(rel);
         write_file_atomic(&p, text)?;
         println!("Wrote {}", p.display());
     }
-    let moving = parts.iter().filter(|p| matches!(p.motion, x2c::model::Motion::Hinged { .. })).count();
-    println!("  {} parts from {} lifting surfaces, {moving} of them control surfaces", parts.len(), surfaces.len());
+    Ok(())
+}
+
+fn flightgear(a: FlightgearArgs) -> Result<u8> {
+    let pkg = super::load_package(a.package.package.as_deref())?;
+    let ac = super::load_aircraft(&pkg)?;
+    let Some(files) = fg_aircraft(&pkg, &ac)? else {
+        bail!(
+            "{} has no surfaces.toml, the lifting geometry the model is built from: re-import the Tornado files with this x2c (x2c import), which keeps their geo",
+            pkg.dir.display()
+        );
+    };
+    write_fg_aircraft(&a.out.join("Aircraft").join(&ac.name), &files, a.force)?;
     Ok(0)
 }

@@ -9,6 +9,12 @@ use x2c::units;
 
 /// Write runfg.sh (and runfg.bat for Windows) that start FlightGear as x2c's display.
 ///
+/// By default FlightGear shows the package's own aircraft: the model is exported (as `x2c export
+/// flightgear`) into OUT_DIR/Aircraft/NAME, the script points FlightGear there and starts in
+/// the R/C pilot's field view (`v` cycles the views; the chase view is the one before it).
+/// `--model c172p` shows one of FlightGear's own aircraft instead, and a package without its
+/// lifting geometry falls back to it with a warning.
+///
 /// FlightGear runs with its own flight model off (--fdm=null) and takes x2c's FGNetFDM
 /// packets on --fg-port; with --ctrls-port it also sends its controls to x2c, so that
 /// FlightGear's joystick setup can fly (`x2c fly --input fg-ctrls`). The start position is the
@@ -22,9 +28,10 @@ use x2c::units;
 pub struct FgScriptArgs {
     #[command(flatten)]
     package: super::PackageArg,
-    /// FlightGear aircraft model to display (its directory name under Aircraft/).
-    #[arg(long, default_value = "c172p")]
-    model: String,
+    /// A FlightGear aircraft to show instead of the package's own model (its directory name
+    /// under Aircraft/: c172p, ufo ...).
+    #[arg(long)]
+    model: Option<String>,
     /// Start at this airport (ICAO code).
     #[arg(long, conflicts_with_all = ["lat", "lon"])]
     airport: Option<String>,
@@ -51,8 +58,26 @@ pub struct FgScriptArgs {
 pub fn run(a: FgScriptArgs) -> Result<u8> {
     let pkg = super::load_package(a.package.package.as_deref())?;
     let ac = super::load_aircraft(&pkg)?;
+    // the package's own model, exported beside the scripts, unless a stock one is asked for
+    let mut own = None;
+    if a.model.is_none() {
+        match super::export::fg_aircraft(&pkg, &ac)? {
+            Some(files) => own = Some(files),
+            None => eprintln!(
+                "warning: {} has no surfaces.toml (its lifting geometry; x2c import keeps it): showing FlightGear's c172p",
+                pkg.dir.display()
+            ),
+        }
+    }
+    std::fs::create_dir_all(&a.out_dir)?;
+    let aircraft_dir = std::path::absolute(a.out_dir.join("Aircraft"))?;
     let opts = LaunchOptions {
-        model: a.model.clone(),
+        model: match (&a.model, &own) {
+            (Some(m), _) => m.clone(),
+            (None, Some(_)) => ac.name.clone(),
+            (None, None) => "c172p".into(),
+        },
+        view_number: own.as_ref().map(|_| x2c::peers::flightgear::aircraft::FIELD_VIEW_NUMBER),
         fdm_port: a.fg_port,
         ctrls_port: a.ctrls_port,
         airport: a.airport.clone(),
@@ -62,13 +87,16 @@ pub fn run(a: FgScriptArgs) -> Result<u8> {
         ],
         altitude_ft: ac.initial.altitude_m / units::M_PER_FT,
         heading_deg: (ac.initial.frame_heading_rad + ac.initial.euler_rad.z).to_degrees().rem_euclid(360.0),
-        fg_aircraft_dir: None,
+        fg_aircraft_dir: own.as_ref().map(|_| aircraft_dir.display().to_string()),
     };
     script::check(&opts).map_err(anyhow::Error::msg)?;
     let sh_path = a.out_dir.join("runfg.sh");
     let bat_path = a.out_dir.join("runfg.bat");
     for p in [&sh_path, &bat_path] {
         super::guard_overwrite(p, a.force)?;
+    }
+    if let Some(files) = &own {
+        super::export::write_fg_aircraft(&aircraft_dir.join(&ac.name), files, a.force)?;
     }
     write_file_atomic(&sh_path, &script::shell_script(&ac.name, &opts))?;
     write_file_atomic(&bat_path, &script::batch_script(&ac.name, &opts))?;

@@ -121,6 +121,10 @@ pub fn model_xml(name: &str, parts: &[Part], limits: &ControlLimits) -> String {
     s
 }
 
+/// The field view's view number in FlightGear 2020.3: FlightGear numbers the views in their
+/// order, and its own eight come before the aircraft's (the chase view is 8).
+pub const FIELD_VIEW_NUMBER: u32 = 9;
+
 /// Where the R/C pilot stands: `FIELD_VIEW_SIDE_M` to the left of the runway's start and
 /// `FIELD_VIEW_BEHIND_M` behind it, eyes 1.7 m above the field.
 pub const FIELD_VIEW_BEHIND_M: f64 = 30.0;
