@@ -44,6 +44,14 @@ fn listening(
     (child, out, addr)
 }
 
+/// The embedded X-2C, stepped by `dt_s`, trimmed at its initial conditions.
+fn trimmed(dt_s: f64) -> (x2c::sim::aircraft::Aircraft, SimConfig, x2c::session::StartPoint) {
+    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
+    let cfg = SimConfig::for_aircraft(&ac, dt_s);
+    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    (ac, cfg, start)
+}
+
 fn json(line: &str) -> serde_json::Value {
     assert!(line.starts_with('\n') && line.ends_with('\n'), "{line:?}");
     serde_json::from_str(line.trim()).unwrap()
@@ -51,9 +59,7 @@ fn json(line: &str) -> serde_json::Value {
 
 #[test]
 fn replies_step_in_lockstep_with_the_required_keys() {
-    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
-    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
-    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let (ac, cfg, start) = trimmed(1.0 / 120.0);
     let mut ap = ArduPilot::new(&ac, cfg, start.clone(), ServoMap::ardupilot_default(), ideal());
     let rate = 400u16;
     let mut first = None;
@@ -85,9 +91,7 @@ fn replies_step_in_lockstep_with_the_required_keys() {
 
 #[test]
 fn level_trim_reads_the_specific_force_of_gravity() {
-    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
-    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
-    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let (ac, cfg, start) = trimmed(1.0 / 120.0);
     let mut ap = ArduPilot::new(&ac, cfg, start.clone(), ServoMap::default(), ideal());
     // no servos mapped: the trim's controls hold
     let v = json(&ap.handle(&packet(0, 120, [0; 4]), &mut NoSink).reply.unwrap());
@@ -135,9 +139,7 @@ fn an_aileron_pulse_flies_the_same_physics_as_a_run() {
 
 #[test]
 fn bad_datagrams_warn_once_and_do_not_step() {
-    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
-    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
-    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let (ac, cfg, start) = trimmed(1.0 / 120.0);
     let mut ap = ArduPilot::new(&ac, cfg, start, ServoMap::ardupilot_default(), ideal());
     let short = &packet(0, 120, [1500; 4])[..10];
     let h = ap.handle(short, &mut NoSink);
@@ -163,7 +165,24 @@ fn the_command_answers_over_udp() {
     let dir = tempfile::tempdir().unwrap();
     let record = dir.path().join("sitl.csv");
     let rec = record.to_str().unwrap();
-    let args = ["sitl", "ardupilot", "--listen", "127.0.0.1:0", "--start", "air", "--duration", "1", "--record", rec];
+    // FlightGear's side: a socket that takes the FGNetFDM packets, as `x2c fly --fg` sends them
+    let fg = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    fg.set_read_timeout(Some(std::time::Duration::from_secs(5))).unwrap();
+    let fg_addr = fg.local_addr().unwrap().to_string();
+    let args = [
+        "sitl",
+        "ardupilot",
+        "--listen",
+        "127.0.0.1:0",
+        "--start",
+        "air",
+        "--duration",
+        "1",
+        "--record",
+        rec,
+        "--fg",
+        &fg_addr,
+    ];
     let (mut child, mut out, addr) = listening(&args, "udp", true);
     let client = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
     client.set_read_timeout(Some(std::time::Duration::from_secs(5))).unwrap();
@@ -183,6 +202,35 @@ fn the_command_answers_over_udp() {
     let text = std::fs::read_to_string(&record).unwrap();
     assert_eq!(text.lines().count(), 121, "header and 120 rows");
     assert!(text.starts_with("t_s,"));
+    // the display: FGNetFDM packets of FlightGear 2020.3's size (408 bytes), version 24 first
+    let mut fdm = [0u8; 1024];
+    let (n, _) = fg.recv_from(&mut fdm).expect("FGNetFDM packets while flying");
+    assert_eq!(n, 408);
+    assert_eq!(u32::from_be_bytes([fdm[0], fdm[1], fdm[2], fdm[3]]), 24);
+}
+
+/// Without --listen each autopilot's server binds loopback only, on its usual port.
+#[test]
+fn the_servers_listen_on_loopback_by_default() {
+    for (ap, scheme, port) in [("ardupilot", "udp", 9002), ("px4", "tcp", 4560)] {
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_x2c"))
+            .args(["sitl", ap, "--start", "air"])
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut first = String::new();
+        std::io::BufRead::read_line(&mut std::io::BufReader::new(child.stdout.take().unwrap()), &mut first).unwrap();
+        let _ = child.kill();
+        let o = child.wait_with_output().unwrap();
+        if first.is_empty() && String::from_utf8_lossy(&o.stderr).contains("cannot listen") {
+            // the port is taken on this machine: another program's, not a failure of x2c's default
+            assert!(std::env::var("CI").as_deref() != Ok("true"), "CI=true: {ap}'s port {port} is taken");
+            eprintln!("SKIPPED: port {port} is in use here");
+            continue;
+        }
+        assert!(first.contains(&format!("{scheme}://127.0.0.1:{port} ")), "{ap}: {first}");
+    }
 }
 
 /// The loop closed through the wire: tests/sitl/bank_hold.py, a small autopilot written from
@@ -290,9 +338,7 @@ fn a_px4_that_disconnects_gets_one_warning() {
 
 #[test]
 fn ardupilot_sensors_add_their_noise_and_bias_seeded_and_the_airspeed_is_equivalent() {
-    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
-    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 120.0);
-    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let (ac, cfg, start) = trimmed(1.0 / 120.0);
     let origin = x2c::geodetic::FlatEarthOrigin { lat_rad: 0.0, lon_rad: 0.0, alt_m: 0.0, heading_rad: 0.0 };
     let mut spec = x2c::sim::sensors::SensorSpec::ideal([0.21, 0.015, 0.42]);
     let (bias, sigma) = (0.01, 0.02);
@@ -368,9 +414,7 @@ fn bad_sensor_flags_are_refused() {
 fn sitl_s_moving_frame_rate_steps_on_without_a_restart() {
     // SITL starts at 1200 Hz and moves 1 Hz a frame toward SIM_RATE_HZ (400 in the X-2C's
     // parameter file): each step is 1/frame_rate of its packet, the flight goes on
-    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
-    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 1200.0);
-    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let (ac, cfg, start) = trimmed(1.0 / 1200.0);
     let mut ap = ArduPilot::new(&ac, cfg, start.clone(), ServoMap::ardupilot_default(), ideal());
     let mut t = 0.0;
     let mut warnings = Vec::new();
@@ -459,9 +503,7 @@ fn a_crash_under_sitl_is_reported_and_the_next_packet_flies_again() {
 #[test]
 fn px4_is_sent_only_the_sensors_that_are_on() {
     use mavlink::dialects::common::MavMessage;
-    let ac = x2c::package::Package::embedded().unwrap().aircraft().unwrap();
-    let cfg = SimConfig::for_aircraft(&ac, 1.0 / 250.0);
-    let start = start_point(&ac, &cfg, StartKind::Trim, None, &Default::default(), None).unwrap();
+    let (ac, cfg, start) = trimmed(1.0 / 250.0);
     let origin = x2c::geodetic::FlatEarthOrigin { lat_rad: 0.0, lon_rad: 0.0, alt_m: 0.0, heading_rad: 0.0 };
     let spec = x2c::sim::sensors::SensorSpec {
         gps: None,

@@ -204,13 +204,7 @@ pub fn run(a: SitlArgs) -> Result<u8> {
         None => StartKind::Runway,
     };
     let start = start_point(&ac, &cfg, kind, None, &a.condition.condition(), None)?;
-    let origin = x2c::geodetic::FlatEarthOrigin {
-        lat_rad: ac.initial.lat_lon_rad[0],
-        lon_rad: ac.initial.lat_lon_rad[1],
-        alt_m: 0.0,
-        heading_rad: ac.initial.frame_heading_rad,
-    };
-    let sensors = x2c::sim::sensors::Sensors::new(a.sensors.spec()?, origin, cfg.env.delta_t_k);
+    let sensors = x2c::sim::sensors::Sensors::new(a.sensors.spec()?, ac.initial.origin(), cfg.env.delta_t_k);
     if !(a.fg_rate_hz > 0.0 && a.fg_rate_hz <= 1000.0) {
         bail!("--fg-rate-hz {}: must be in (0, 1000]", a.fg_rate_hz);
     }

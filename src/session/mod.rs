@@ -727,7 +727,7 @@ impl<'a> Session<'a> {
             self.rolling = false;
         } else {
             let st = self.sim.state();
-            let v = crate::sim::state::dcm_ned_to_body(&st.quat).transpose() * st.vel_body_mps;
+            let v = st.vel_ned_mps();
             let speed = (v.x * v.x + v.y * v.y).sqrt();
             if speed > ROLLING_MPS {
                 self.rolling = true;

@@ -9,10 +9,10 @@ use super::{Driver, Session, Sink, StartPoint, Stop};
 use crate::peers::ardupilot::{Battery, Imu, Lockstep, PacketError, Reply, ServoPacket, lockstep, parse};
 use crate::pilot::Notice;
 use crate::sim::aircraft::{Aircraft, Controls};
-use crate::sim::engine::{Sim, SimConfig};
+use crate::sim::engine::{Sample, Sim, SimConfig};
 use crate::sim::sensors::{Readings, Sensors};
 use crate::sim::servos::ServoMap;
-use crate::sim::state::dcm_ned_to_body;
+
 use std::cell::Cell;
 use std::rc::Rc;
 
@@ -24,7 +24,7 @@ struct Commanded {
 
 impl Driver for Commanded {
     fn describe(&self) -> String {
-        "ArduPilot SITL".into()
+        "an autopilot in the loop".into()
     }
     fn command(&mut self, _sim: &Sim<'_>) -> (Controls, Option<Notice>) {
         (self.controls.get(), None)
@@ -196,7 +196,8 @@ impl<'a> ArduPilot<'a> {
             self.crashed = true;
         }
         let home_m = self.config.env.terrain.elevation_m(0.0, 0.0);
-        let reply = reply_of(session, self.aircraft, &self.sensors.read(&session.sample()), home_m);
+        let sample = session.sample();
+        let reply = reply_of(&sample, self.aircraft, &self.sensors.read(&sample), home_m);
         match reply.to_line() {
             Ok(line) => {
                 self.last_reply = Some(line.clone());
@@ -215,14 +216,12 @@ impl<'a> ArduPilot<'a> {
 /// which is the EAS for x2c's incompressible pitot (sqrt(2 qbar / rho0) where it is off).
 /// The position is from home, SITL's start location: the flat-earth origin on the ground,
 /// `home_elevation_m` above sea level.
-pub fn reply_of(session: &Session<'_>, ac: &Aircraft, readings: &Readings, home_elevation_m: f64) -> Reply {
-    let s = session.sample();
-    let c = dcm_ned_to_body(&s.state.quat);
-    let v_ned = c.transpose() * s.state.vel_body_mps;
+fn reply_of(s: &Sample, ac: &Aircraft, readings: &Readings, home_elevation_m: f64) -> Reply {
+    let v_ned = s.state.vel_ned_mps();
     let q = s.state.quat;
     let w = s.state.omega_body_rps;
     let f = s.specific_force_mps2;
-    let eas = (2.0 * s.air.qbar_pa / crate::sim::sensors::RHO0_KG_M3).sqrt();
+    let eas = crate::sim::sensors::indicated_airspeed_mps(s.air.qbar_pa);
     Reply {
         timestamp: s.t_s,
         imu: Imu {
@@ -244,25 +243,10 @@ pub fn reply_of(session: &Session<'_>, ac: &Aircraft, readings: &Readings, home_
 pub struct Served {
     /// Packets answered.
     pub replies: u64,
-    /// The first [`Served::KEPT`] warnings given.
-    pub warnings: Vec<String>,
     /// Flight time at the end \[s\].
     pub t_end_s: f64,
     /// Flights that ended in a crash or a divergence.
     pub crashes: u64,
-}
-
-impl Served {
-    /// How many warnings are kept.
-    pub const KEPT: usize = 100;
-
-    /// Tells `warn` and keeps `w`.
-    fn say(&mut self, warn: &mut dyn FnMut(&str), w: &str) {
-        warn(w);
-        if self.warnings.len() < Self::KEPT {
-            self.warnings.push(w.to_string());
-        }
-    }
 }
 
 /// Serves SITL on `socket` until the flight time reaches `duration_s` (if given) or `stop`
@@ -277,7 +261,7 @@ pub fn serve_udp(
     warn: &mut dyn FnMut(&str),
 ) -> std::io::Result<Served> {
     let mut buf = [0u8; 2048];
-    let mut served = Served { replies: 0, warnings: Vec::new(), t_end_s: 0.0, crashes: 0 };
+    let mut served = Served { replies: 0, t_end_s: 0.0, crashes: 0 };
     while !stop.load(std::sync::atomic::Ordering::Relaxed) {
         let (n, from) = match socket.recv_from(&mut buf) {
             Ok(x) => x,
@@ -287,7 +271,7 @@ pub fn serve_udp(
         };
         let h = ap.handle(buf.get(..n).unwrap_or(&[]), sinks);
         if let Some(w) = &h.warning {
-            served.say(warn, w);
+            warn(w);
         }
         served.crashes += u64::from(h.stopped.is_some());
         if let Some(line) = &h.reply {
@@ -345,14 +329,14 @@ impl<'a> Px4<'a> {
             out.push(crate::peers::px4::hil_gps(t_us, &f));
         }
         // the ground truth, every step (PX4 asks for it at 200 Hz)
-        let ias = (2.0 * s.air.qbar_pa / crate::sim::sensors::RHO0_KG_M3).sqrt();
+        let ias = crate::sim::sensors::indicated_airspeed_mps(s.air.qbar_pa);
         out.push(crate::peers::px4::hil_state(t_us, &s, &self.sensors.truth(&s), ias));
         out
     }
 
     /// The present flight time in PX4's microseconds (the stamp of [`Px4::messages`]).
     pub fn time_us(&self) -> u64 {
-        (self.session.sample().t_s * 1e6).round() as u64
+        (self.session.t_s() * 1e6).round() as u64
     }
 
     /// PX4's actuator outputs: the controls of the next step; the first turns lockstep on.
@@ -381,7 +365,7 @@ pub fn serve_px4(
 ) -> std::io::Result<Served> {
     use crate::peers::px4::Heard;
     use std::time::Duration;
-    let mut served = Served { replies: 0, warnings: Vec::new(), t_end_s: 0.0, crashes: 0 };
+    let mut served = Served { replies: 0, t_end_s: 0.0, crashes: 0 };
     // wait for PX4 without blocking a stop (Ctrl-C)
     listener.set_nonblocking(true)?;
     let stream = loop {
@@ -405,7 +389,7 @@ pub fn serve_px4(
     while !stop.load(std::sync::atomic::Ordering::Relaxed) {
         let sent_t_us = px4.time_us();
         if let Err(e) = link.send(&px4.messages()) {
-            served.say(warn, &format!("PX4 disconnected ({e})"));
+            warn(&format!("PX4 disconnected ({e})"));
             return Ok(served);
         }
         served.replies += 1;
@@ -416,7 +400,7 @@ pub fn serve_px4(
         match link.controls(if px4.lockstep { sent_t_us } else { 0 }) {
             Heard::Controls(c) => {
                 if !px4.lockstep && quiet_warned {
-                    served.say(warn, "PX4 answers again: lockstep");
+                    warn("PX4 answers again: lockstep");
                 }
                 px4.actuators(&c);
             }
@@ -424,17 +408,17 @@ pub fn serve_px4(
                 // PX4 paused or stopped: run free (polling) until its controls return
                 px4.lockstep = false;
                 quiet_warned = true;
-                served.say(warn, "no HIL_ACTUATOR_CONTROLS for 1 s: running free on the last until PX4 answers again");
+                warn("no HIL_ACTUATOR_CONTROLS for 1 s: running free on the last until PX4 answers again");
             }
             Heard::Quiet => {}
             Heard::Gone(e) => {
-                served.say(warn, &format!("PX4 disconnected ({e})"));
+                warn(&format!("PX4 disconnected ({e})"));
                 return Ok(served);
             }
         }
         if let Err(s) = px4.step(sinks) {
             let w = format!("{s}");
-            served.say(warn, &w);
+            warn(&w);
             served.crashes += 1;
             return Ok(served);
         }

@@ -307,6 +307,18 @@ pub struct InitialConditions {
     pub runway_heading_rad: f64,
 }
 
+impl InitialConditions {
+    /// The flat-earth frame's origin: its geodetic point (GPS0) at sea level and its heading.
+    pub fn origin(&self) -> crate::geodetic::FlatEarthOrigin {
+        crate::geodetic::FlatEarthOrigin {
+            lat_rad: self.lat_lon_rad[0],
+            lon_rad: self.lat_lon_rad[1],
+            alt_m: 0.0,
+            heading_rad: self.frame_heading_rad,
+        }
+    }
+}
+
 /// A validated aircraft.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Aircraft {

@@ -24,6 +24,12 @@ use nalgebra::Vector3;
 /// Sea-level standard density \[kg/m^3\] (the indicated airspeed's).
 pub const RHO0_KG_M3: f64 = 1.225;
 
+/// The indicated airspeed of an incompressible pitot reading `qbar_pa` (the equivalent
+/// airspeed) \[m/s\].
+pub fn indicated_airspeed_mps(qbar_pa: f64) -> f64 {
+    (2.0 * qbar_pa.max(0.0) / RHO0_KG_M3).sqrt()
+}
+
 /// What the sensors are and how noisy; `None` switches a sensor off.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SensorSpec {
@@ -146,19 +152,25 @@ impl Sensors {
         if sigma == 0.0 { 0.0 } else { sigma * self.noise.sample() }
     }
 
-    /// The true position and velocity of sample `s` as a fix (no noise, whatever the GPS's
-    /// rate): the ground truth an autopilot's log compares its estimate with.
-    pub fn truth(&self, s: &Sample) -> GpsFix {
+    /// The fix at sample `s`'s position moved by `dp_ned_m` and velocity by `dv_ned_mps`,
+    /// reporting `accuracy_m`.
+    fn fix(&self, s: &Sample, dp_ned_m: [f64; 3], dv_ned_mps: [f64; 3], accuracy_m: [f64; 2]) -> GpsFix {
         let p = s.state.pos_ned_m;
-        let g = self.origin.to_geodetic(p.x, p.y, p.z);
-        let v = dcm_ned_to_body(&s.state.quat).transpose() * s.state.vel_body_mps;
+        let g = self.origin.to_geodetic(p.x + dp_ned_m[0], p.y + dp_ned_m[1], p.z + dp_ned_m[2]);
+        let v = s.state.vel_ned_mps();
         GpsFix {
             lat_lon_deg: [g.lat_rad.to_degrees(), g.lon_rad.to_degrees()],
             alt_msl_m: g.alt_m,
-            vel_ned_mps: [v.x, v.y, v.z],
-            accuracy_m: [0.0, 0.0],
+            vel_ned_mps: [v.x + dv_ned_mps[0], v.y + dv_ned_mps[1], v.z + dv_ned_mps[2]],
+            accuracy_m,
             fix_type: 3,
         }
+    }
+
+    /// The true position and velocity of sample `s` as a fix (no noise, whatever the GPS's
+    /// rate): the ground truth an autopilot's log compares its estimate with.
+    pub fn truth(&self, s: &Sample) -> GpsFix {
+        self.fix(s, [0.0; 3], [0.0; 3], [0.0; 2])
     }
 
     /// The readings of sample `s`. Noise is drawn in a fixed order (IMU, baro, pitot, GPS), so
@@ -180,28 +192,19 @@ impl Sensors {
         }
         if let Some(sigma) = self.spec.pitot_noise_pa {
             let dp = (s.air.qbar_pa + self.scalar(sigma)).max(0.0);
-            r.pitot = Some([dp, (2.0 * dp / RHO0_KG_M3).sqrt()]);
+            r.pitot = Some([dp, indicated_airspeed_mps(dp)]);
         }
         if let Some(gps) = self.spec.gps {
             if s.t_s + 1e-9 >= self.next_gps_s {
                 self.next_gps_s = s.t_s + 1.0 / gps.rate_hz;
-                let p = s.state.pos_ned_m;
                 let n = [
                     self.scalar(gps.horizontal_noise_m),
                     self.scalar(gps.horizontal_noise_m),
                     self.scalar(gps.vertical_noise_m),
                 ];
-                let g = self.origin.to_geodetic(p.x + n[0], p.y + n[1], p.z + n[2]);
-                let c = dcm_ned_to_body(&s.state.quat);
-                let v = c.transpose() * s.state.vel_body_mps;
                 let vn = self.vec3(gps.velocity_noise_mps);
-                r.gps = Some(GpsFix {
-                    lat_lon_deg: [g.lat_rad.to_degrees(), g.lon_rad.to_degrees()],
-                    alt_msl_m: g.alt_m,
-                    vel_ned_mps: [v.x + vn[0], v.y + vn[1], v.z + vn[2]],
-                    accuracy_m: [gps.horizontal_noise_m.max(0.1), gps.vertical_noise_m.max(0.1)],
-                    fix_type: 3,
-                });
+                let accuracy = [gps.horizontal_noise_m.max(0.1), gps.vertical_noise_m.max(0.1)];
+                r.gps = Some(self.fix(s, n, vn, accuracy));
             }
         }
         if let Some(f) = self.spec.mag_field_ned_gauss {

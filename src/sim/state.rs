@@ -53,6 +53,11 @@ impl State {
         [v.x, v.y, v.z, w.x, w.y, w.z]
     }
 
+    /// Velocity over the ground, NED \[m/s\].
+    pub fn vel_ned_mps(&self) -> Vector3<f64> {
+        dcm_ned_to_body(&self.quat).transpose() * self.vel_body_mps
+    }
+
     /// Altitude above the origin \[m\].
     pub fn altitude_m(&self) -> f64 {
         -self.pos_ned_m.z

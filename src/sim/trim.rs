@@ -64,7 +64,7 @@ pub struct TrimPoint {
 impl TrimPoint {
     /// The flight-path angle \[rad\], positive climbing (from the state's velocity).
     pub fn gamma_rad(&self) -> f64 {
-        let v_ned = dcm_ned_to_body(&self.state.quat).transpose() * self.state.vel_body_mps;
+        let v_ned = self.state.vel_ned_mps();
         fmath::asin((-v_ned.z / v_ned.norm().max(1e-9)).clamp(-1.0, 1.0))
     }
 

@@ -69,12 +69,7 @@ impl FdmContext {
     /// throttle.
     pub fn for_aircraft(ac: &crate::sim::aircraft::Aircraft, version: u32) -> FdmContext {
         FdmContext {
-            origin: FlatEarthOrigin {
-                lat_rad: ac.initial.lat_lon_rad[0],
-                lon_rad: ac.initial.lat_lon_rad[1],
-                alt_m: 0.0,
-                heading_rad: ac.initial.frame_heading_rad,
-            },
+            origin: ac.initial.origin(),
             limits: ac.controls,
             version,
             rpm_full: 2500.0,
