@@ -1,4 +1,4 @@
-//! An autopilot's servo outputs mapped onto the aircraft's controls (a package's `[servos]`):
+//! An autopilot's servo outputs mapped onto the aircraft's controls (a package's `[[servo]]`):
 //! which channel drives which function, its pulse range and trim, and its reversal.
 //!
 //! Signs. ArduPlane (and PX4) mean a pulse above trim as roll right, nose up, nose right, and
