@@ -200,3 +200,30 @@ fn bad_typo_and_missing_keys() {
     let o = x2c().args(["cd0", "--geometry", "/nonexistent/geometry.toml"]).output().unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn bad_body_positions_for_the_3d_model() {
+    let pod = "nose_position_m = [0.59, 0.0, 0.0]";
+    let booms = "nose_position_m = [-0.113, 0.55, -0.05]";
+    // two booms need the right one's place, off the centre line
+    let (m, l) = bad(|t| t.replace(booms, "nose_position_m = [-0.113, 0.0, -0.05]"));
+    assert!(m.contains("component `booms`") && m.contains("count = 2 give the right one"), "{m}");
+    assert_eq!(l, Some(line_of(booms)));
+    // not finite, both units, on a lifting surface
+    let (m, l) = bad(|t| t.replace(pod, "nose_position_m = [nan, 0.0, 0.0]"));
+    assert!(m.contains("component `pod`") && m.contains("must be finite"), "{m}");
+    assert_eq!(l, Some(line_of(pod)));
+    let (m, _) = bad(|t| t.replace(pod, &format!("{pod}\nnose_position_ft = [1.9, 0.0, 0.0]")));
+    assert!(m.contains("not both"), "{m}");
+    let (m, l) = bad(|t| t.replace("mac_ft = 0.722", "mac_ft = 0.722\nnose_position_m = [0.0, 0.0, 0.0]"));
+    assert!(m.contains("component `horizontal_tail`") && m.contains("only bodies have one"), "{m}");
+    assert_eq!(l, Some(line_of("mac_ft = 0.722") + 1));
+    // in feet, the same place
+    let ft = geometry::parse(
+        Path::new("geometry.toml"),
+        &std::fs::read_to_string(repo(X2C)).unwrap().replace(pod, "nose_position_ft = [1.9356955, 0.0, 0.0]"),
+    )
+    .unwrap();
+    let p = ft.components.iter().find(|c| c.name == "pod").unwrap().nose_position_m.unwrap();
+    assert!((p[0] - 0.59).abs() < 1e-7, "{p:?}");
+}

@@ -15,78 +15,13 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use common::fg::{Procs, curl_json, free_port_tcp, free_port_udp, light_options};
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
-fn find(names: &[&str]) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH").unwrap_or_default();
-    let mut dirs: Vec<PathBuf> = std::env::split_paths(&path).collect();
-    dirs.push(PathBuf::from("/usr/games"));
-    names.iter().find_map(|n| dirs.iter().map(|d| d.join(n)).find(|p| p.is_file()))
-}
-
-/// Kills the children by PID on drop.
-struct Procs(Vec<(String, Child)>);
-
-impl Drop for Procs {
-    fn drop(&mut self) {
-        for (name, c) in self.0.iter_mut().rev() {
-            let _ = c.kill();
-            let _ = c.wait();
-            eprintln!("killed {name} (pid {})", c.id());
-        }
-    }
-}
-
-fn free_port_udp() -> u16 {
-    std::net::UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
-}
-fn free_port_tcp() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
-}
-
-fn curl_json(port: u16, prop: &str) -> Option<f64> {
-    let out = Command::new("curl")
-        .args(["-s", "-g", "-m", "5", &format!("http://127.0.0.1:{port}/json/{prop}")])
-        .output()
-        .ok()?;
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).ok()?;
-    match &v["value"] {
-        serde_json::Value::Number(n) => n.as_f64(),
-        serde_json::Value::Bool(b) => Some(f64::from(u8::from(*b))),
-        serde_json::Value::String(s) => s.parse().ok(),
-        _ => None,
-    }
-}
-
-/// The options that keep FlightGear light under software rendering (flightgear.md).
-fn light_options() -> Vec<String> {
-    [
-        "--lat=33.45",
-        "--lon=-111.95",
-        "--altitude=500",
-        "--heading=0",
-        "--in-air",
-        "--disable-terrasync",
-        "--disable-real-weather-fetch",
-        "--disable-sound",
-        "--disable-clouds",
-        "--disable-clouds3d",
-        "--disable-random-objects",
-        "--disable-random-vegetation",
-        "--disable-random-buildings",
-        "--disable-ai-traffic",
-        "--prop:/sim/rendering/shaders/quality-level=0",
-        // terrain off: under software rendering (llvmpipe) a frame with the terrain in view
-        // took 15-25 s whenever the view moved, leaving nothing to read during a flight
-        "--prop:/sim/rendering/draw-mask/terrain=false",
-        "--max-fps=10",
-        "--geometry=640x480",
-    ]
-    .map(String::from)
-    .to_vec()
-}
+/// FlightGear starts here, away from the scenery, and x2c's packets take it to PHNL.
+const PHOENIX: [f64; 2] = [33.45, -111.95];
 
 fn unix_s() -> f64 {
     SystemTime::now().duration_since(UNIX_EPOCH).unwrap().as_secs_f64()
@@ -123,84 +58,22 @@ fn read_log(p: &Path) -> Vec<Vec<f64>> {
 
 #[test]
 fn x2c_drives_a_real_flightgear() {
-    let tools = (find(&["fgfs"]), find(&["Xvfb"]), find(&["curl"]));
-    let (Some(fgfs), Some(xvfb), Some(_curl)) = tools else {
-        let msg = format!(
-            "FlightGear, Xvfb or curl is missing (fgfs {:?}, Xvfb {:?}, curl {:?}); \
-             install them with: apt-get install -y --no-install-recommends flightgear xvfb curl",
-            tools.0, tools.1, tools.2
-        );
-        if std::env::var("CI").as_deref() == Ok("true") {
-            panic!("CI=true: {msg}");
-        }
-        eprintln!("SKIPPED: {msg}");
-        return;
-    };
+    let Some((fgfs, xvfb)) = common::fg::tools() else { return };
     let dir = tempfile::tempdir().unwrap();
     let fdm_port = free_port_udp();
     let http_port = free_port_tcp();
     let ctrls_port = free_port_udp();
-    let display = (90..200).find(|n| !Path::new(&format!("/tmp/.X{n}-lock")).exists()).unwrap();
     let mut procs = Procs(Vec::new());
-
-    let xv = Command::new(&xvfb)
-        .args([
-            format!(":{display}"),
-            "-screen".into(),
-            "0".into(),
-            "800x600x24".into(),
-            "-nolisten".into(),
-            "tcp".into(),
-        ])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    procs.0.push(("Xvfb".into(), xv));
-    let sock = PathBuf::from(format!("/tmp/.X11-unix/X{display}"));
-    let t0 = Instant::now();
-    while !sock.exists() {
-        assert!(t0.elapsed() < Duration::from_secs(20), "Xvfb did not start");
-        std::thread::sleep(Duration::from_millis(100));
-    }
-
+    let display = common::fg::start_xvfb(&xvfb, &mut procs);
     let fg_home = dir.path().join("fghome");
-    std::fs::create_dir_all(&fg_home).unwrap();
-    let fg_log = std::fs::File::create(dir.path().join("fgfs.log")).unwrap();
-    let fg = Command::new(&fgfs)
-        .args([
-            "--aircraft=ufo".to_string(),
-            "--fdm=null".into(),
-            format!("--native-fdm=socket,in,60,127.0.0.1,{fdm_port},udp"),
-            format!("--httpd=127.0.0.1:{http_port}"),
-            format!("--native-ctrls=socket,out,30,127.0.0.1,{ctrls_port},udp"),
-        ])
-        .args(light_options())
-        .env("DISPLAY", format!(":{display}"))
-        .env("DBUS_FATAL_WARNINGS", "0")
-        .env("LIBGL_ALWAYS_SOFTWARE", "1")
-        .env("FG_HOME", &fg_home)
-        .stdout(fg_log.try_clone().unwrap())
-        .stderr(fg_log)
-        .spawn()
-        .unwrap();
-    procs.0.push(("fgfs".into(), fg));
-    let t0 = Instant::now();
-    loop {
-        if curl_json(http_port, "sim/signals/fdm-initialized") == Some(1.0) {
-            break;
-        }
-        if t0.elapsed() > Duration::from_secs(240) {
-            let log = std::fs::read_to_string(dir.path().join("fgfs.log")).unwrap_or_default();
-            let tail: Vec<&str> = log.lines().rev().take(30).collect();
-            panic!(
-                "FlightGear was not ready after 240 s; log tail:\n{}",
-                tail.into_iter().rev().collect::<Vec<_>>().join("\n")
-            );
-        }
-        std::thread::sleep(Duration::from_millis(500));
-    }
-    eprintln!("FlightGear ready in {:.1} s", t0.elapsed().as_secs_f64());
+    let mut args = vec![
+        "--aircraft=ufo".to_string(),
+        "--fdm=null".into(),
+        format!("--native-fdm=socket,in,60,127.0.0.1,{fdm_port},udp"),
+        format!("--native-ctrls=socket,out,30,127.0.0.1,{ctrls_port},udp"),
+    ];
+    args.extend(light_options(PHOENIX));
+    common::fg::start_fgfs(&fgfs, &args, display, &fg_home, &dir.path().join("fgfs.log"), http_port, &mut procs);
 
     // warm-up: FlightGear's first frames after the first packets can take many seconds in
     // software rendering (llvmpipe); fly 5 s, then wait until it answers promptly again
@@ -403,24 +276,13 @@ fn x2c_drives_a_real_flightgear() {
 
     // a screenshot, not blank
     let shot = Path::new(env!("CARGO_TARGET_TMPDIR")).join("flightgear-screenshot.png");
-    let st = Command::new("curl")
-        .args(["-s", "-m", "60", "-o"])
-        .arg(&shot)
-        .arg(format!("http://127.0.0.1:{http_port}/screenshot?type=png"))
-        .status()
-        .unwrap();
-    assert!(st.success(), "screenshot request failed");
-    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&shot).unwrap()));
-    let mut reader = dec.read_info().expect("the screenshot is a PNG");
-    let mut buf = vec![0; reader.output_buffer_size()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!((info.width, info.height), (640, 480));
-    let px = info.color_type.samples();
+    let img = common::fg::screenshot(http_port, &shot);
+    assert_eq!((img.width, img.height), (640, 480));
     let mut counts = std::collections::HashMap::new();
-    for p in buf[..info.buffer_size()].chunks(px) {
-        *counts.entry(p[..3].to_vec()).or_insert(0usize) += 1;
+    for p in &img.rgb {
+        *counts.entry(*p).or_insert(0usize) += 1;
     }
-    let n = (info.width * info.height) as usize;
+    let n = img.width * img.height;
     let top = counts.values().max().copied().unwrap_or(0);
     assert!(
         counts.len() > 50 && top < n * 9 / 10,
@@ -441,13 +303,13 @@ fn x2c_drives_a_real_flightgear() {
     let fg2 = Command::new(&fgfs)
         .arg(format!("--fg-aircraft={}", export.join("aircraft").display()))
         .args(["--aircraft=x2c".to_string(), format!("--httpd=127.0.0.1:{http2}"), "--vc=45".into()])
-        .args(light_options())
+        .args(light_options(PHOENIX))
         .env("DISPLAY", format!(":{display}"))
         .env("DBUS_FATAL_WARNINGS", "0")
         .env("LIBGL_ALWAYS_SOFTWARE", "1")
         .env("FG_HOME", &fg_home)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stdout(Stdio::from(std::fs::File::create(dir.path().join("fgfs-jsbsim.log")).unwrap()))
+        .stderr(Stdio::from(std::fs::File::create(dir.path().join("fgfs-jsbsim.err")).unwrap()))
         .spawn()
         .unwrap();
     procs.0.push(("fgfs (JSBSim export)".into(), fg2));
@@ -468,5 +330,31 @@ fn x2c_drives_a_real_flightgear() {
     assert!((0.0..1.5).contains(&cl), "CL {cl}");
     assert!((w - 40.0).abs() < 1e-6, "weight {w}");
     assert!((20.0..80.0).contains(&kt) && (150.0..900.0).contains(&alt), "{kt} kt {alt} ft");
+    // it shows the package's own model (x2c export flightgear's), which loaded without an error,
+    // and its elevator's animation reads the export's display channel: x2c's angle over its limit
+    let log = ["fgfs-jsbsim.log", "fgfs-jsbsim.err"]
+        .map(|f| std::fs::read_to_string(dir.path().join(f)).unwrap_or_default())
+        .join("\n");
+    let bad = common::fg::model_errors(&log);
+    assert!(bad.is_empty(), "FlightGear's log has model-loading errors:\n{}", bad.join("\n"));
+    assert_eq!(common::fg::curl_value(http2, "sim/model/path"), Some(serde_json::json!("Aircraft/x2c/Models/x2c.xml")));
+    // the stick half forward: FlightGear's elevator command through the export's channel
+    let st = Command::new("curl")
+        .args(["-s", "-m", "10", "-X", "POST", "-d", "{\"value\":0.5}"])
+        .arg(format!("http://127.0.0.1:{http2}/json/controls/flight/elevator"))
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(st.success());
+    std::thread::sleep(Duration::from_secs(2));
+    let lim = x2c::package::Package::embedded().unwrap().aircraft().unwrap().controls.elevator_rad;
+    let (e_rad, e_norm) = (
+        curl_json(http2, "fdm/jsbsim/fcs/x2c/elevator-rad").expect("elevator"),
+        curl_json(http2, "surface-positions/elevator-pos-norm").expect("the elevator's position"),
+    );
+    assert!(e_rad.abs() > 0.01, "the elevator did not move: {e_rad} rad");
+    let want = if e_rad >= 0.0 { e_rad / lim[1] } else { -e_rad / lim[0] };
+    eprintln!("FlightGear's JSBSim: elevator {e_rad} rad, /surface-positions/elevator-pos-norm {e_norm}");
+    assert!((e_norm - want).abs() < 1e-3, "elevator-pos-norm {e_norm}, x2c's angle over its limit {want}");
     drop(procs);
 }

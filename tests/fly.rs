@@ -787,13 +787,10 @@ fn fg_script_writes_both_scripts_and_keeps_existing_ones() {
     assert!(common::x2c().args(["fg-script", "--out-dir"]).arg(d2.path()).status().unwrap().success());
     let sh2 = std::fs::read_to_string(d2.path().join("runfg.sh")).unwrap();
     assert!(sh2.contains("--lat=21.306803") && sh2.contains("--lon=-157.945850"), "{sh2}");
-    // by default the package's own model, exported beside the scripts, in the field view
+    // by default the package's own model, exported beside the scripts (its -set.xml starts it
+    // in the field view: tests/fg_model.rs)
     let aircraft = std::path::absolute(d2.path().join("Aircraft")).unwrap();
-    for want in [
-        "--aircraft=x2c".to_string(),
-        format!("--fg-aircraft={}", aircraft.display()),
-        "--prop:/sim/current-view/view-number=9".into(),
-    ] {
+    for want in ["--aircraft=x2c".to_string(), format!("--fg-aircraft={}", aircraft.display())] {
         assert!(sh2.contains(&want), "{want} missing in\n{sh2}");
     }
     assert!(aircraft.join("x2c/Models/x2c.ac").is_file() && aircraft.join("x2c/x2c-set.xml").is_file());

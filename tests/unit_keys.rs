@@ -387,6 +387,24 @@ fn bad_gear_is_refused_with_its_line() {
     assert!(load(&bad).unwrap_err().iter().any(|e| e.contains("[gear `tail`] a structural point has no `brake`")));
     let bad = text.replace("kind = \"structure\"", "kind = \"skid\"");
     expect_error(&bad, line_of(&bad, "kind = \"skid\""), &["kind = \"skid\": give \"wheel\" or \"structure\""]);
+    // a tyre the 3-D model cannot draw, a structural point with one, both units
+    let bad = text.replace("max_steer_deg = 20.0\n", "max_steer_deg = 20.0\nwheel_diameter_in = -2.75\n");
+    expect_error(
+        &bad,
+        line_of(&bad, "wheel_diameter_in"),
+        &["[gear `nose`] wheel_diameter_in = -2.75: must be in (0, 10) m"],
+    );
+    let bad = text
+        .replace("max_steer_deg = 20.0\n", "max_steer_deg = 20.0\nwheel_diameter_in = 3\nwheel_diameter_m = 0.07\n");
+    assert!(load(&bad).unwrap_err().iter().any(|e| e.contains("wheel_diameter_m") && e.contains("wheel_diameter_in")));
+    let bad =
+        text.replace("position_m = [-1.4, 0.0, -0.03]", "position_m = [-1.4, 0.0, -0.03]\nwheel_diameter_m = 0.07");
+    assert!(
+        load(&bad)
+            .unwrap_err()
+            .iter()
+            .any(|e| e.contains("[gear `tail`] a structural point has no `wheel_diameter_m`"))
+    );
     // the same name twice names CSV columns twice
     let bad = text.replace("name = \"tail\"", "name = \"nose\"");
     let second = bad.lines().enumerate().filter(|(_, l)| *l == "name = \"nose\"").map(|(i, _)| i + 1).last().unwrap();

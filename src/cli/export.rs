@@ -3,7 +3,8 @@
 use anyhow::{Result, bail};
 use std::path::PathBuf;
 use x2c::package::write::write_file_atomic;
-use x2c::peers::jsbsim::{ExportOptions, aircraft_xml, engine_files, export_caveats, set_xml};
+use x2c::peers::flightgear::aircraft::FlightModel;
+use x2c::peers::jsbsim::{ExportOptions, aircraft_xml, engine_files, export_caveats};
 
 /// Export the aircraft to another simulator's format.
 #[derive(Debug, clap::Args)]
@@ -18,19 +19,26 @@ enum Format {
     Flightgear(FlightgearArgs),
 }
 
-/// Write a FlightGear aircraft built from the package's own geometry: DIR/Aircraft/NAME/ with
-/// Models/NAME.ac (every lifting surface lofted from its airfoil, each control surface a separate
-/// part cut along its hinge line), Models/NAME.xml (the control surfaces turning about their
-/// hinges from the surface positions `x2c fly` sends) and NAME-set.xml (no flight model of
-/// FlightGear's: x2c flies it; a chase view, 100, and an R/C pilot's view from the field, 101).
+/// Write a FlightGear aircraft built from the package's own geometry, DIR/Aircraft/NAME/:
+/// - Models/NAME.ac: every lifting surface lofted from its airfoil, each control surface a
+///   separate part cut along its hinge line; the bodies of geometry.toml that give a
+///   nose_position (pod, booms); each wheel of [[gear]] with its leg; the propeller.
+/// - Models/NAME.xml: the control surfaces turning about their hinges from the surface positions
+///   `x2c fly` sends, the propeller spinning at its rpm, the first three wheels rising with their
+///   struts' compression.
+/// - NAME-set.xml: no flight model of FlightGear's (x2c flies it), a chase view, and the R/C
+///   pilot's view from the field (40 m left of and 30 m behind the runway's start, eyes 1.7 m up),
+///   which it starts in.
 ///
-/// The geometry is the package's surfaces.toml, which `x2c import` keeps from Tornado's geo.
+/// The lifting geometry is the package's surfaces.toml, which `x2c import` keeps from Tornado's
+/// geo; docs/package.md, "The 3-D model", has the rest.
 ///
-/// Then: fgfs --fg-aircraft=DIR/Aircraft --aircraft=NAME --fdm=null --native-fdm=... (see
-/// `x2c fg-script`).
+/// Then: fgfs --fg-aircraft=DIR/Aircraft --aircraft=NAME --fdm=null --native-fdm=... (or let
+/// `x2c fg-script` write the script).
 ///
 /// Example: x2c export flightgear --out fg
 #[derive(Debug, clap::Args)]
+#[command(verbatim_doc_comment)]
 struct FlightgearArgs {
     #[command(flatten)]
     package: super::PackageArg,
@@ -67,9 +75,12 @@ struct JsbsimArgs {
     /// Add the flat-earth planet (x2c's g0, no rotation).
     #[arg(long)]
     flat_earth: bool,
-    /// FlightGear model shown for the aircraft.
-    #[arg(long, default_value = "Aircraft/ufo/Models/ufo.xml")]
-    fg_model: String,
+    /// FlightGear model shown for the aircraft (a path FlightGear resolves, such as
+    /// Aircraft/ufo/Models/ufo.xml). Default: the package's own, built from its geometry as
+    /// `x2c export flightgear` builds it and written beside the JSBSim file (the UFO for a
+    /// package without surfaces.toml).
+    #[arg(long)]
+    fg_model: Option<String>,
     /// The rate JSBSim will run the aircraft at [Hz], a multiple of x2c's 120 Hz loop: the
     /// exported SAS (a package's [sas], off until fcs/x2c/sas-on is 1) then samples and holds
     /// over x2c's step, every N-th JSBSim frame. FlightGear's JSBSim runs at 120 Hz.
@@ -99,17 +110,51 @@ pub fn run(a: ExportArgs) -> Result<u8> {
     }
     let dir = a.out.join("aircraft").join(&ac.name);
     let fdm = dir.join(format!("{}.xml", ac.name));
-    let set = dir.join(format!("{}-set.xml", ac.name));
     let engines: Vec<(PathBuf, String)> =
         engine_files(&ac).into_iter().map(|(f, text)| (dir.join("Engines").join(f), text)).collect();
-    for p in [&fdm, &set].into_iter().chain(engines.iter().map(|e| &e.0)) {
+    // FlightGear's files: the package's own model (with its -set.xml), or a stock model's
+    let own = match &a.fg_model {
+        Some(_) => None,
+        None => fg_aircraft(&pkg, &ac, FlightModel::Jsbsim)?,
+    };
+    let fg_files = match own {
+        Some(files) => files,
+        None => {
+            let model = a.fg_model.clone().unwrap_or_else(|| {
+                eprintln!(
+                    "warning: {} has no surfaces.toml (its lifting geometry; x2c import keeps it): FlightGear shows the UFO",
+                    pkg.dir.display()
+                );
+                "Aircraft/ufo/Models/ufo.xml".into()
+            });
+            let text = x2c::peers::flightgear::aircraft::set_xml(
+                &ac.name,
+                &model,
+                FlightModel::Jsbsim,
+                ac.reference.span_m,
+                field_eye(&ac),
+            );
+            vec![(PathBuf::from(format!("{}-set.xml", ac.name)), text)]
+        }
+    };
+    for p in [&fdm].into_iter().chain(engines.iter().map(|e| &e.0)) {
         super::guard_overwrite(p, a.force)?;
+    }
+    for (rel, _) in &fg_files {
+        super::guard_overwrite(&dir.join(rel), a.force)?;
     }
     std::fs::create_dir_all(&dir)?;
     let opt = ExportOptions { flat_earth: a.flat_earth, sas_execrate, ..ExportOptions::default() };
     write_file_atomic(&fdm, &aircraft_xml(&ac, &opt))?;
-    write_file_atomic(&set, &set_xml(&ac, &a.fg_model))?;
-    println!("Wrote {} and {}", fdm.display(), set.display());
+    println!("Wrote {}", fdm.display());
+    for (rel, text) in &fg_files {
+        let p = dir.join(rel);
+        if let Some(parent) = p.parent() {
+            std::fs::create_dir_all(parent)?;
+        }
+        write_file_atomic(&p, text)?;
+        println!("Wrote {}", p.display());
+    }
     if !engines.is_empty() {
         std::fs::create_dir_all(dir.join("Engines"))?;
     }
@@ -128,19 +173,34 @@ pub fn run(a: ExportArgs) -> Result<u8> {
 pub(super) fn fg_aircraft(
     pkg: &x2c::package::Package,
     ac: &x2c::sim::aircraft::Aircraft,
+    fdm: FlightModel,
 ) -> Result<Option<Vec<(PathBuf, String)>>> {
     if !ac.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_') || ac.name.is_empty() {
         bail!("the package name `{}` cannot name a FlightGear aircraft (letters, digits, - and _)", ac.name);
     }
-    let Some(surfaces) = pkg.surfaces()? else { return Ok(None) };
-    let parts = x2c::model::lifting_parts(&surfaces);
+    let Some((airframe, notes)) = x2c::model::Airframe::of(pkg, ac)? else { return Ok(None) };
+    for n in notes {
+        eprintln!("warning: {n}");
+    }
+    let parts = x2c::model::parts(&airframe);
+    Ok(Some(x2c::peers::flightgear::aircraft::aircraft_files(
+        &ac.name,
+        &parts,
+        &ac.controls,
+        ac.reference.span_m,
+        field_eye(ac),
+        fdm,
+    )))
+}
+
+/// The R/C pilot's place by the package's runway.
+fn field_eye(ac: &x2c::sim::aircraft::Aircraft) -> [f64; 3] {
     let i = &ac.initial;
-    let eye = x2c::peers::flightgear::aircraft::field_eye(
+    x2c::peers::flightgear::aircraft::field_eye(
         [i.lat_lon_rad[0].to_degrees(), i.lat_lon_rad[1].to_degrees()],
         i.runway_heading_rad.to_degrees(),
         i.field_elevation_m,
-    );
-    Ok(Some(x2c::peers::flightgear::aircraft::aircraft_files(&ac.name, &parts, &ac.controls, ac.reference.span_m, eye)))
+    )
 }
 
 /// Writes `files` under `dir`, none overwritten without `force`.
@@ -160,7 +220,7 @@ pub(super) fn write_fg_aircraft(dir: &std::path::Path, files: &[(PathBuf, String
 fn flightgear(a: FlightgearArgs) -> Result<u8> {
     let pkg = super::load_package(a.package.package.as_deref())?;
     let ac = super::load_aircraft(&pkg)?;
-    let Some(files) = fg_aircraft(&pkg, &ac)? else {
+    let Some(files) = fg_aircraft(&pkg, &ac, FlightModel::X2c)? else {
         bail!(
             "{} has no surfaces.toml, the lifting geometry the model is built from: re-import the Tornado files with this x2c (x2c import), which keeps their geo",
             pkg.dir.display()

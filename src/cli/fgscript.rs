@@ -22,8 +22,19 @@ use x2c::units;
 /// at the package's initial altitude (an air start: a ground start can hang in software
 /// rendering).
 ///
-/// Example: x2c fg-script --model c172p --airport KPHX
-///          ./runfg.sh &   x2c fly --input keyboard
+/// Scenery: FlightGear's base package ships Hawaii's and Iceland's. The embedded X-2C starts on
+/// Honolulu's runway 08R (PHNL: its threshold, heading and 13 ft field). A package whose
+/// [initial] origin is elsewhere shows ocean until that scenery is installed: FlightGear's
+/// TerraSync fetches it (add --enable-terrasync to the script), or download the 10x10 deg tile
+/// from the FlightGear scenery pages into $FG_SCENERY.
+///
+/// Examples:
+///
+/// x2c fg-script --out-dir fg
+///
+/// sh fg/runfg.sh & x2c fly --input script circuit --sas     (the embedded X-2C's circuit)
+///
+/// x2c fg-script --model c172p --airport KPHX
 #[derive(Debug, clap::Args)]
 pub struct FgScriptArgs {
     #[command(flatten)]
@@ -61,7 +72,7 @@ pub fn run(a: FgScriptArgs) -> Result<u8> {
     // the package's own model, exported beside the scripts, unless a stock one is asked for
     let mut own = None;
     if a.model.is_none() {
-        match super::export::fg_aircraft(&pkg, &ac)? {
+        match super::export::fg_aircraft(&pkg, &ac, x2c::peers::flightgear::aircraft::FlightModel::X2c)? {
             Some(files) => own = Some(files),
             None => eprintln!(
                 "warning: {} has no surfaces.toml (its lifting geometry; x2c import keeps it): showing FlightGear's c172p",
@@ -77,7 +88,6 @@ pub fn run(a: FgScriptArgs) -> Result<u8> {
             (None, Some(_)) => ac.name.clone(),
             (None, None) => "c172p".into(),
         },
-        view_number: own.as_ref().map(|_| x2c::peers::flightgear::aircraft::FIELD_VIEW_NUMBER),
         fdm_port: a.fg_port,
         ctrls_port: a.ctrls_port,
         airport: a.airport.clone(),
@@ -96,7 +106,7 @@ pub fn run(a: FgScriptArgs) -> Result<u8> {
         super::guard_overwrite(p, a.force)?;
     }
     if let Some(files) = &own {
-        super::export::write_fg_aircraft(&aircraft_dir.join(&ac.name), files, a.force)?;
+        super::export::write_fg_aircraft(&a.out_dir.join("Aircraft").join(&ac.name), files, a.force)?;
     }
     write_file_atomic(&sh_path, &script::shell_script(&ac.name, &opts))?;
     write_file_atomic(&bat_path, &script::batch_script(&ac.name, &opts))?;

@@ -49,13 +49,23 @@ use x2c::sim::engine::SimConfig;
 /// aircraft; touchdown, lift-off and crash are printed. After a crash (too hard a touchdown,
 /// a wing tip, tail or propeller on the ground, the gear overloaded) the flight freezes:
 /// r resets to the start, q quits. Without a terminal a crash ends the flight with exit 1.
-/// At exit it prints frames, overruns, jitter (max and p99) and where the record is.
+/// At exit it prints frames, overruns, jitter (max and p99), the loop thread's scheduling
+/// (--priority) and where the record is.
 ///
 /// Examples:
 ///   x2c fly --input keyboard
 ///   x2c fly --input keyboard --start runway      (+ to full throttle, pull back at 30 kt)
 ///   x2c fly --input script lateral-doublets --duration 20 --record flight.csv
 ///   x2c fly --input joystick --map my-transmitter.toml --fg 127.0.0.1:5500
+/// The loop thread's scheduling (`--priority`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Priority {
+    /// Real-time where permitted.
+    Realtime,
+    /// As the OS gives it.
+    Normal,
+}
+
 #[derive(Debug, clap::Args)]
 #[command(verbatim_doc_comment)]
 pub struct FlyArgs {
@@ -71,6 +81,12 @@ pub struct FlyArgs {
     /// Use the joystick whose name contains this text (default: the first one).
     #[arg(long)]
     device: Option<String>,
+    /// The loop thread's scheduling: `realtime` asks the OS to run it ahead of ordinary threads
+    /// (SCHED_FIFO; needs root, CAP_SYS_NICE or an rtprio limit, and falls back to normal with a
+    /// note), so that FlightGear rendering on the same cores does not delay its frames;
+    /// `normal` leaves it as it is.
+    #[arg(long, value_enum, default_value_t = Priority::Realtime)]
+    priority: Priority,
     /// Where FlightGear listens for FGNetFDM packets.
     #[arg(long, default_value = "127.0.0.1:5500")]
     fg: SocketAddr,
@@ -366,6 +382,10 @@ pub fn run(a: FlyArgs) -> Result<u8> {
     if interactive {
         screen.say("Keys: p pause, r reset, q quit");
     }
+    let priority = match a.priority {
+        Priority::Realtime => x2c::session::realtime::raise_loop_priority(),
+        Priority::Normal => x2c::session::realtime::LoopPriority::Normal { why: "--priority normal".into() },
+    };
     let mut pacer = Pacer::new(WallClock::default(), Duration::from_secs_f64(a.dt), Duration::from_millis(250));
     let opts = FlyOptions { duration_s: duration, ..FlyOptions::default() };
     let (report, io_err) = {
@@ -388,6 +408,7 @@ pub fn run(a: FlyArgs) -> Result<u8> {
         ms(st.jitter.quantile(0.99)),
         st.max_clock_error_s * 1e3
     );
+    println!("Pacing: {}", priority.describe());
     if let Some(s) = display.as_ref().and_then(Display::stats) {
         println!("FlightGear: {} packets sent to {}, {} refused (nobody listening)", s.sent, a.fg, s.failed);
     }

@@ -29,6 +29,10 @@
 //! count = 2
 //! length_ft = 4.0
 //! max_diameter_ft = 0.12    # wetted area from Torenbeek's formula unless wetted_area_ft2
+//! nose_position_ft = [-0.4, 1.8, -0.16]   # optional, for the 3-D model (x2c export flightgear):
+//!                           # the nose on the body's axis, body axes from the moment reference
+//!                           # point (x forward, y right, z down); with count = 2 the right one,
+//!                           # the left one its mirror image
 //!
 //! [landing_gear]
 //! legs = 3                  # 0.004 each
@@ -105,6 +109,8 @@ struct ComponentForm {
     section_cl_max: Num,
     section_cl_min: Num,
     sweep_quarter_chord_deg: Num,
+    nose_position_ft: Option<Spanned<[f64; 3]>>,
+    nose_position_m: Option<Spanned<[f64; 3]>>,
 }
 
 #[derive(Debug, Deserialize, Default)]
@@ -175,6 +181,53 @@ impl Ctx<'_> {
     fn positive(&self, g: Given<f64>) -> Result<f64, GeometryError> {
         g.positive().map_err(|e| self.key(e))
     }
+}
+
+/// A body's `nose_position_ft` / `_m` in SI: only on a body, finite, and off the centre line when
+/// there are two (the second is its mirror image).
+fn nose_position(
+    ctx: &Ctx<'_>,
+    c: &ComponentForm,
+    kind: Kind,
+    count: u32,
+    ft: f64,
+) -> Result<Option<[f64; 3]>, GeometryError> {
+    let name = |w: &str| format!("component `{}`: {w}", c.name);
+    let (given, scale, key) = match (&c.nose_position_ft, &c.nose_position_m) {
+        (Some(a), Some(_)) => {
+            return Err(ctx.err(Some(a.span().start), name("give nose_position_ft or nose_position_m, not both")));
+        }
+        (Some(a), None) => (a, ft, "nose_position_ft"),
+        (None, Some(a)) => (a, 1.0, "nose_position_m"),
+        (None, None) => return Ok(None),
+    };
+    let at = Some(given.span().start);
+    if kind.is_surface() {
+        return Err(ctx.err(
+            at,
+            name(&format!("{key}: only bodies have one (the lifting surfaces' places come from surfaces.toml)")),
+        ));
+    }
+    let p = given.get_ref().map(|v| v * scale);
+    if p.iter().any(|v| !v.is_finite()) {
+        return Err(ctx.err(at, name(&format!("{key} must be finite"))));
+    }
+    match count {
+        1 => {}
+        2 if p[1].abs() > 1e-9 => {}
+        2 => {
+            return Err(ctx.err(
+                at,
+                name(&format!("{key}: with count = 2 give the right one (y > 0); the left one is its mirror image")),
+            ));
+        }
+        _ => {
+            return Err(
+                ctx.err(at, name(&format!("{key}: the 3-D model places one body, or two mirrored; count is {count}")))
+            );
+        }
+    }
+    Ok(Some(p))
 }
 
 fn friction(
@@ -399,7 +452,9 @@ pub fn parse(path: &Path, text: &str) -> Result<Geometry, GeometryError> {
                 None
             }
         };
+        let nose_position_m = nose_position(&ctx, c, kind, count, ft)?;
         components.push(Component {
+            nose_position_m,
             section_lift,
             name: c.name.clone(),
             kind,

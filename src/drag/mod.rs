@@ -133,6 +133,9 @@ pub struct Component {
     pub section_lift: Option<SectionLift>,
     /// Skin-friction law.
     pub friction: Friction,
+    /// A body's nose on its axis, body axes from the moment reference point \[m\], for the 3-D
+    /// model (with `count` 2 the right one; the left one is its mirror image).
+    pub nose_position_m: Option<[f64; 3]>,
 }
 
 /// A validated geometry in SI.

@@ -9,6 +9,10 @@
 //! the local quarter chord. A flap's hinge runs through the points `1 - fc` of the twisted chord
 //! from the leading edge at the root and the tip, as Tornado's `drawhinge`.
 //!
+//! The rest of the airframe comes from the package's other files ([`Airframe`]): the pod and
+//! booms of `geometry.toml` as bodies of revolution, each wheel of `[[gear]]` with its leg, and
+//! the propeller's blades at its hub.
+//!
 //! Each part is closed (watertight: every edge shared by exactly two triangles) and its triangles
 //! wind counter-clockwise seen from outside (the enclosed volume is positive).
 
@@ -28,6 +32,20 @@ pub struct Mesh {
 pub enum Motion {
     /// Fixed to the airframe.
     Fixed,
+    /// The propeller, turning about its shaft.
+    Spin {
+        /// The hub, body axes \[m\].
+        hub_m: [f64; 3],
+        /// The shaft's direction (the thrust's), a unit vector in body axes.
+        axis: [f64; 3],
+        /// Turning counter-clockwise seen from behind.
+        counterclockwise: bool,
+    },
+    /// A wheel pushed up (body -z) by its strut's compression.
+    Compress {
+        /// Its place among the package's wheels (FGNetFDM carries the first three).
+        wheel: usize,
+    },
     /// A flap turning about its hinge line: from `hinge_m[0]` (inboard) to `hinge_m[1]`.
     /// A positive deflection turns it right-handed about that axis (trailing edge down on a
     /// wing's right half).
@@ -39,24 +57,56 @@ pub enum Motion {
     },
 }
 
-/// One part of the model.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Part {
-    /// Its name (`surface1-partition3-flap-right`).
-    pub name: String,
+/// Where a lifting part sits in `surfaces.toml`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lifting {
     /// The surface (0-based, the order of `surfaces.toml`) and partition it belongs to.
     pub surface: usize,
-    /// See [`Part::surface`].
+    /// See [`Lifting::surface`].
     pub partition: usize,
-    /// Its mesh.
-    pub mesh: Mesh,
-    /// How it moves.
-    pub motion: Motion,
     /// The unit normal of its partition's plane (up for a wing), body axes: the planform is its
     /// projection on this plane.
     pub plane_normal: [f64; 3],
     /// On the mirrored (left) half.
     pub mirrored: bool,
+}
+
+/// What a part is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Role {
+    /// A piece of a lifting surface (fixed, or a flap).
+    Lifting(Lifting),
+    /// A body of revolution (pod, boom).
+    Body,
+    /// A gear leg.
+    Leg,
+    /// A wheel.
+    Wheel,
+    /// The propeller.
+    Propeller,
+}
+
+/// One part of the model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    /// Its name (`surface1-partition3-flap-right`, `pod`, `nose-wheel`).
+    pub name: String,
+    /// Its mesh.
+    pub mesh: Mesh,
+    /// How it moves.
+    pub motion: Motion,
+    /// What it is.
+    pub role: Role,
+}
+
+impl Part {
+    /// Its place on a lifting surface, if it is part of one.
+    pub fn lifting(&self) -> Option<&Lifting> {
+        match &self.role {
+            Role::Lifting(l) => Some(l),
+            _ => None,
+        }
+    }
 }
 
 /// Chordwise stations per side of an airfoil section (cosine spaced).
@@ -286,31 +336,329 @@ pub fn lifting_parts(surfaces: &[Surface]) -> Vec<Part> {
                         Motion::Hinged { hinge_m, symmetric } => {
                             Motion::Hinged { hinge_m: hinge_m.map(|h| [h[0], -h[1], h[2]]), symmetric }
                         }
-                        Motion::Fixed => Motion::Fixed,
+                        other => other,
                     };
                     parts.push(Part {
                         name: format!("{pname}-left"),
-                        surface: s,
-                        partition: j,
                         mesh: mm,
                         motion: mmotion,
-                        plane_normal: [normal[0], -normal[1], normal[2]],
-                        mirrored: true,
+                        role: Role::Lifting(Lifting {
+                            surface: s,
+                            partition: j,
+                            plane_normal: [normal[0], -normal[1], normal[2]],
+                            mirrored: true,
+                        }),
                     });
                 }
                 let suffix = if w.symmetric { "-right" } else { "" };
                 parts.push(Part {
                     name: format!("{pname}{suffix}"),
-                    surface: s,
-                    partition: j,
                     mesh,
                     motion,
-                    plane_normal: normal,
-                    mirrored: false,
+                    role: Role::Lifting(Lifting { surface: s, partition: j, plane_normal: normal, mirrored: false }),
                 });
             }
             (o, c) = ch.next_root();
         }
     }
     parts
+}
+
+/// A body of revolution along body x.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    /// Its name.
+    pub name: String,
+    /// Its nose, on its axis, body axes \[m\]; it runs aft (-x) from there.
+    pub nose_m: [f64; 3],
+    /// Its length \[m\].
+    pub length_m: f64,
+    /// Its largest diameter \[m\].
+    pub max_diameter_m: f64,
+    /// A fuselage (a pod: a long nose and a tail closing to the propeller's hub), or a slender
+    /// body such as a boom (rounded over one diameter at each end).
+    pub fuselage: bool,
+}
+
+/// A wheel of the gear.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Wheel {
+    /// Its name.
+    pub name: String,
+    /// Where it touches the ground at rest, its strut extended: body axes \[m\].
+    pub contact_m: [f64; 3],
+    /// The tyre's diameter \[m\].
+    pub diameter_m: f64,
+}
+
+/// The propeller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rotor {
+    /// The hub, body axes \[m\].
+    pub hub_m: [f64; 3],
+    /// The shaft's direction (the thrust's), a unit vector in body axes.
+    pub axis: [f64; 3],
+    /// Its diameter \[m\].
+    pub diameter_m: f64,
+    /// Its blade count.
+    pub blades: u32,
+    /// Turning counter-clockwise seen from behind.
+    pub counterclockwise: bool,
+}
+
+/// Everything the model is built from.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Airframe {
+    /// The lifting surfaces (`surfaces.toml`).
+    pub surfaces: Vec<Surface>,
+    /// The bodies with a place (`geometry.toml`'s bodies with a `nose_position`), mirrored pairs
+    /// given as two.
+    pub bodies: Vec<Body>,
+    /// The wheels (`[[gear]]` of kind `wheel`), in their order.
+    pub wheels: Vec<Wheel>,
+    /// The propeller, if the package has one.
+    pub rotor: Option<Rotor>,
+}
+
+/// Points around a body's circumference.
+pub const AROUND: usize = 20;
+
+/// Rings along a body.
+const RINGS: usize = 32;
+
+/// The radius of `b` a distance `s` aft of its nose: an elliptic nose and tail, straight between.
+pub fn body_radius_m(b: &Body, s: f64) -> f64 {
+    let r = 0.5 * b.max_diameter_m;
+    let (nose, tail) = if b.fuselage {
+        (0.25 * b.length_m, 0.35 * b.length_m)
+    } else {
+        let e = b.max_diameter_m.min(0.5 * b.length_m);
+        (e, e)
+    };
+    let ell = |u: f64| if u >= 1.0 { 1.0 } else { (1.0 - (1.0 - u.max(0.0)).powi(2)).sqrt() };
+    r * ell(s / nose).min(ell((b.length_m - s) / tail))
+}
+
+/// A closed surface of revolution about the axis through `origin` along unit `axis`, with
+/// `e1` a unit vector across it: rings at distances `ds` along the axis with radii `rs`; a ring of
+/// radius 0 at either end is a single point, otherwise the end is capped with a fan.
+fn revolve(origin: [f64; 3], axis: [f64; 3], e1: [f64; 3], ds: &[f64], rs: &[f64]) -> Mesh {
+    let e2 = [axis[1] * e1[2] - axis[2] * e1[1], axis[2] * e1[0] - axis[0] * e1[2], axis[0] * e1[1] - axis[1] * e1[0]];
+    let mut m = Mesh::default();
+    let mut rings: Vec<Vec<u32>> = Vec::new();
+    for (&d, &r) in ds.iter().zip(rs) {
+        let c = [origin[0] + d * axis[0], origin[1] + d * axis[1], origin[2] + d * axis[2]];
+        let start = m.vertices.len() as u32;
+        if r <= 0.0 {
+            m.vertices.push(c);
+            rings.push(vec![start; AROUND]);
+            continue;
+        }
+        for k in 0..AROUND {
+            let (sn, cs) = (std::f64::consts::TAU * k as f64 / AROUND as f64).sin_cos();
+            m.vertices.push([
+                c[0] + r * (cs * e1[0] + sn * e2[0]),
+                c[1] + r * (cs * e1[1] + sn * e2[1]),
+                c[2] + r * (cs * e1[2] + sn * e2[2]),
+            ]);
+        }
+        rings.push((start..start + AROUND as u32).collect());
+    }
+    for w in rings.windows(2) {
+        for k in 0..AROUND {
+            let j = (k + 1) % AROUND;
+            m.triangles.push([w[0][k], w[1][k], w[1][j]]);
+            m.triangles.push([w[0][k], w[1][j], w[0][j]]);
+        }
+    }
+    // flat ends: a fan about a centre point
+    for (i, first) in [(0, true), (ds.len() - 1, false)] {
+        if rs[i] > 0.0 {
+            let c = m.vertices.len() as u32;
+            m.vertices.push([origin[0] + ds[i] * axis[0], origin[1] + ds[i] * axis[1], origin[2] + ds[i] * axis[2]]);
+            for k in 0..AROUND {
+                let j = (k + 1) % AROUND;
+                m.triangles.push(if first { [c, rings[i][k], rings[i][j]] } else { [c, rings[i][j], rings[i][k]] });
+            }
+        }
+    }
+    m.triangles.retain(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
+    orient_outward(&mut m);
+    m
+}
+
+/// The closed mesh of a body, nose point to tail point, with rings packed toward both ends.
+pub fn body_mesh(b: &Body) -> Mesh {
+    let ds: Vec<f64> = (0..=RINGS)
+        .map(|k| 0.5 * b.length_m * (1.0 - (std::f64::consts::PI * k as f64 / RINGS as f64).cos()))
+        .collect();
+    let rs: Vec<f64> = ds.iter().map(|&s| body_radius_m(b, s)).collect();
+    // aft from the nose
+    revolve(b.nose_m, [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], &ds, &rs)
+}
+
+/// A wheel's width over its diameter.
+const WHEEL_WIDTH: f64 = 0.3;
+
+/// The leg's diameter over the wheel's.
+const LEG_DIAMETER: f64 = 0.12;
+
+/// A wheel (a short cylinder about body y, touching at the contact point) and its leg (a rod
+/// from the wheel's axle straight up to the body's x-y plane through the reference point, or a
+/// stub of one wheel radius when the contact is above that plane).
+fn gear_meshes(w: &Wheel) -> (Mesh, Mesh) {
+    let r = 0.5 * w.diameter_m;
+    let hub = [w.contact_m[0], w.contact_m[1], w.contact_m[2] - r];
+    let half = 0.5 * WHEEL_WIDTH * w.diameter_m;
+    let wheel = revolve([hub[0], hub[1] - half, hub[2]], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0], &[0.0, 2.0 * half], &[r, r]);
+    let top = if hub[2] > r { 0.0 } else { hub[2] - r };
+    let rl = 0.5 * LEG_DIAMETER * w.diameter_m;
+    // the leg stands beside the wheel, on its inboard side
+    let side = if w.contact_m[1] < 0.0 { 1.0 } else { -1.0 };
+    let y = if w.contact_m[1].abs() < 1e-9 { hub[1] - half - rl } else { hub[1] + side * (half + rl) };
+    let leg = revolve([hub[0], y, hub[2]], [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], &[0.0, hub[2] - top], &[rl, rl]);
+    (wheel, leg)
+}
+
+/// The blades' chord at 3/4 radius over the diameter, and their thickness over their chord.
+const BLADE_CHORD: f64 = 0.06;
+const BLADE_THICKNESS: f64 = 0.15;
+
+/// The propeller: a spinner and its blades (thin tapered slabs in the disc's plane).
+fn rotor_mesh(r: &Rotor) -> Mesh {
+    let a = r.axis;
+    // a unit vector across the shaft
+    let seed = if a[2].abs() < 0.9 { [0.0, 0.0, 1.0] } else { [0.0, 1.0, 0.0] };
+    let d = a[0] * seed[0] + a[1] * seed[1] + a[2] * seed[2];
+    let e1 = {
+        let v = [seed[0] - d * a[0], seed[1] - d * a[1], seed[2] - d * a[2]];
+        let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        [v[0] / n, v[1] / n, v[2] / n]
+    };
+    let radius = 0.5 * r.diameter_m;
+    let spinner = 0.12 * radius;
+    let mut m = revolve(
+        [r.hub_m[0] - spinner * a[0], r.hub_m[1] - spinner * a[1], r.hub_m[2] - spinner * a[2]],
+        a,
+        e1,
+        &[0.0, 0.6 * spinner, spinner, 1.6 * spinner, 2.0 * spinner],
+        &[0.0, 0.8 * spinner, spinner, 0.8 * spinner, 0.0],
+    );
+    let e2 = [a[1] * e1[2] - a[2] * e1[1], a[2] * e1[0] - a[0] * e1[2], a[0] * e1[1] - a[1] * e1[0]];
+    let chord = BLADE_CHORD * r.diameter_m;
+    for b in 0..r.blades.max(1) {
+        let (sn, cs) = (std::f64::consts::TAU * f64::from(b) / f64::from(r.blades.max(1))).sin_cos();
+        // the blade's span direction and its chord direction in the disc
+        let sd = [cs * e1[0] + sn * e2[0], cs * e1[1] + sn * e2[1], cs * e1[2] + sn * e2[2]];
+        let cd = [-sn * e1[0] + cs * e2[0], -sn * e1[1] + cs * e2[1], -sn * e1[2] + cs * e2[2]];
+        let base = m.vertices.len() as u32;
+        for (rr, c) in [(0.5 * spinner, chord), (radius, 0.5 * chord)] {
+            for (u, v) in [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)] {
+                let (cu, tv) = (u * c, v * c * BLADE_THICKNESS);
+                m.vertices.push([
+                    r.hub_m[0] + rr * sd[0] + cu * cd[0] + tv * a[0],
+                    r.hub_m[1] + rr * sd[1] + cu * cd[1] + tv * a[1],
+                    r.hub_m[2] + rr * sd[2] + cu * cd[2] + tv * a[2],
+                ]);
+            }
+        }
+        let q = |i: u32| base + i;
+        let mut blade = vec![[q(0), q(2), q(1)], [q(0), q(3), q(2)], [q(4), q(5), q(6)], [q(4), q(6), q(7)]];
+        for k in 0..4 {
+            let j = (k + 1) % 4;
+            blade.push([q(k), q(j), q(j + 4)]);
+            blade.push([q(k), q(j + 4), q(k + 4)]);
+        }
+        // each blade on its own winds outward
+        let mut one = Mesh { vertices: m.vertices.clone(), triangles: blade };
+        orient_outward(&mut one);
+        m.triangles.extend(one.triangles);
+    }
+    m
+}
+
+/// Every part of the model: the lifting surfaces, the bodies, the gear and the propeller.
+pub fn parts(a: &Airframe) -> Vec<Part> {
+    let mut parts = lifting_parts(&a.surfaces);
+    for b in &a.bodies {
+        parts.push(Part { name: b.name.clone(), mesh: body_mesh(b), motion: Motion::Fixed, role: Role::Body });
+    }
+    for (k, w) in a.wheels.iter().enumerate() {
+        let (wheel, leg) = gear_meshes(w);
+        parts.push(Part { name: format!("{}-leg", w.name), mesh: leg, motion: Motion::Fixed, role: Role::Leg });
+        parts.push(Part {
+            name: format!("{}-wheel", w.name),
+            mesh: wheel,
+            motion: Motion::Compress { wheel: k },
+            role: Role::Wheel,
+        });
+    }
+    if let Some(r) = &a.rotor {
+        parts.push(Part {
+            name: "propeller".into(),
+            mesh: rotor_mesh(r),
+            motion: Motion::Spin { hub_m: r.hub_m, axis: r.axis, counterclockwise: r.counterclockwise },
+            role: Role::Propeller,
+        });
+    }
+    parts
+}
+
+impl Airframe {
+    /// The airframe of a package and its validated aircraft, or `None` when the package has no
+    /// `surfaces.toml`. The second value lists what was left out of the model (bodies of
+    /// `geometry.toml` without a `nose_position`), one line each.
+    pub fn of(
+        pkg: &crate::package::Package,
+        ac: &crate::sim::aircraft::Aircraft,
+    ) -> Result<Option<(Airframe, Vec<String>)>, crate::package::PackageError> {
+        let Some(surfaces) = pkg.surfaces()? else { return Ok(None) };
+        let mut notes = Vec::new();
+        let mut bodies = Vec::new();
+        if let Some(g) = pkg.geometry()? {
+            for c in &g.components {
+                let crate::drag::Shape::Body { length_m, max_diameter_m, .. } = c.shape else { continue };
+                let Some(nose) = c.nose_position_m else {
+                    notes.push(format!(
+                        "geometry.toml: component `{}` has no nose_position_m (or _ft), so the 3-D model leaves it out",
+                        c.name
+                    ));
+                    continue;
+                };
+                let fuselage = c.kind == crate::drag::Kind::Fuselage;
+                let mut add = |name: String, nose_m: [f64; 3]| {
+                    bodies.push(Body { name, nose_m, length_m, max_diameter_m, fuselage });
+                };
+                if c.count == 2 {
+                    let right = if nose[1] > 0.0 { nose } else { [nose[0], -nose[1], nose[2]] };
+                    add(format!("{}-left", c.name), [right[0], -right[1], right[2]]);
+                    add(format!("{}-right", c.name), right);
+                } else {
+                    add(c.name.clone(), nose);
+                }
+            }
+        }
+        let wheels = ac
+            .ground
+            .contacts
+            .iter()
+            .filter_map(|c| match c.kind {
+                crate::sim::gear::ContactKind::Wheel { wheel_diameter_m, .. } => {
+                    Some(Wheel { name: c.name.clone(), contact_m: c.position_m.into(), diameter_m: wheel_diameter_m })
+                }
+                crate::sim::gear::ContactKind::Structure => None,
+            })
+            .collect();
+        let rotor = match &ac.propulsion {
+            crate::sim::aircraft::Propulsion::Propeller(p) => Some(Rotor {
+                hub_m: p.position_m.into(),
+                axis: p.axis.into(),
+                diameter_m: p.propeller.diameter_m,
+                blades: p.propeller.blades,
+                counterclockwise: p.sense < 0.0,
+            }),
+            crate::sim::aircraft::Propulsion::Thrust { .. } => None,
+        };
+        Ok(Some((Airframe { surfaces, bodies, wheels, rotor }, notes)))
+    }
 }

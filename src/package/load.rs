@@ -9,7 +9,9 @@ use super::{AIRCRAFT_TOML, Diagnostic, Package};
 use crate::given::{KeyError, one_of, required, single};
 use crate::sim::aero::{AeroError, AeroModel, Coefficient, Extrapolation, Slope, TableGroup, Variable};
 use crate::sim::aircraft::{Aircraft, ControlLimits, InitialConditions, MassProperties, Reference};
-use crate::sim::gear::{BrakeGroup, Contact, ContactKind, FrictionModel, Ground, MAX_CONTACTS, Steer};
+use crate::sim::gear::{
+    BrakeGroup, Contact, ContactKind, DEFAULT_WHEEL_DIAMETER_M, FrictionModel, Ground, MAX_CONTACTS, Steer,
+};
 use crate::units;
 use nalgebra::Vector3;
 use std::ops::Range;
@@ -554,9 +556,19 @@ fn contact(
                     None
                 }
             };
-            match (steer, max_steer, brake) {
-                (Some(steer), Some(m), Some(brake)) => {
-                    Some(ContactKind::Wheel { steer, max_steer_rad: m.to_radians(), brake })
+            let diameter = f.ok(one_of(
+                &sec,
+                &[
+                    ("wheel_diameter_m", &e.wheel_diameter_m, 1.0),
+                    ("wheel_diameter_in", &e.wheel_diameter_in, units::M_PER_IN),
+                ],
+            )
+            .and_then(|g| {
+                g.map_or(Ok(DEFAULT_WHEEL_DIAMETER_M), |g| g.check(|d| *d > 0.0 && *d < 10.0, "must be in (0, 10) m"))
+            }));
+            match (steer, max_steer, brake, diameter) {
+                (Some(steer), Some(m), Some(brake), Some(wheel_diameter_m)) => {
+                    Some(ContactKind::Wheel { steer, max_steer_rad: m.to_radians(), brake, wheel_diameter_m })
                 }
                 _ => None,
             }
@@ -566,6 +578,8 @@ fn contact(
                 ("steer", e.steer.is_some()),
                 ("max_steer_deg", e.max_steer_deg.is_some()),
                 ("brake", e.brake.is_some()),
+                ("wheel_diameter_m", e.wheel_diameter_m.is_some()),
+                ("wheel_diameter_in", e.wheel_diameter_in.is_some()),
             ] {
                 if given {
                     f.error("value", at.as_ref(), format!("[{sec}] a structural point has no `{key}`"));

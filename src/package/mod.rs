@@ -74,6 +74,8 @@ pub enum PackageError {
         /// The parser's message.
         message: String,
     },
+    /// `geometry.toml` (the bodies of the 3-D model, and `x2c cd0`'s input) is bad.
+    Geometry(crate::drag::geometry::GeometryError),
     /// A table file could not be parsed.
     Table {
         /// The file.
@@ -96,6 +98,7 @@ impl fmt::Display for PackageError {
                 }
                 write!(f, ": {}", message.trim_end())
             }
+            PackageError::Geometry(e) => write!(f, "{e}"),
             PackageError::Table { path, line, message } => {
                 write!(f, "{}", path.display())?;
                 if let Some(l) = line {
@@ -206,6 +209,19 @@ impl Package {
         let rel = Path::new(surfaces::SURFACES_TOML);
         match self.read_file(rel) {
             Ok(text) => surfaces::parse(&self.dir.join(rel), &text).map(Some),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+            Err(source) => Err(PackageError::Io { path: self.dir.join(rel), source }),
+        }
+    }
+
+    /// The package's `geometry.toml` (bodies, and the drag build-up's components), or `None`
+    /// when it has none.
+    pub fn geometry(&self) -> Result<Option<crate::drag::Geometry>, PackageError> {
+        let rel = Path::new("geometry.toml");
+        match self.read_file(rel) {
+            Ok(text) => {
+                crate::drag::geometry::parse(&self.dir.join(rel), &text).map(Some).map_err(PackageError::Geometry)
+            }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
             Err(source) => Err(PackageError::Io { path: self.dir.join(rel), source }),
         }

@@ -179,6 +179,12 @@ pub struct GearEntry {
     /// Brake: `none` (default), `left`, `right` or `center`.
     #[serde(default)]
     pub brake: Option<Spanned<String>>,
+    /// A wheel's tyre diameter \[m\], for the 3-D model only (the contact stays at `position`).
+    #[serde(default)]
+    pub wheel_diameter_m: Num,
+    /// A wheel's tyre diameter \[in\].
+    #[serde(default)]
+    pub wheel_diameter_in: Num,
 }
 
 /// Provenance of an imported package.

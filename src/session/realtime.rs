@@ -70,6 +70,71 @@ impl Clock for WallClock {
     }
 }
 
+/// How the real-time loop's thread is scheduled.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum LoopPriority {
+    /// Ahead of ordinary threads: SCHED_FIFO at [`LOOP_RT_PRIORITY`] on Linux and the other
+    /// Unixes, "time critical" on Windows. Its wake-ups then preempt a busy FlightGear.
+    RealTime,
+    /// As the OS gave it (the caller asked for nothing else, or the OS refused).
+    Normal {
+        /// Why it is not real time.
+        why: String,
+    },
+}
+
+/// The loop's SCHED_FIFO priority (1..99 on Linux): above ordinary threads and below the
+/// kernel's own interrupt threads (50).
+pub const LOOP_RT_PRIORITY: u8 = 40;
+
+impl LoopPriority {
+    /// One line for the flight's report.
+    pub fn describe(&self) -> String {
+        match self {
+            LoopPriority::RealTime => {
+                if cfg!(windows) {
+                    "loop thread at time-critical priority".into()
+                } else {
+                    format!("loop thread real-time (SCHED_FIFO {LOOP_RT_PRIORITY})")
+                }
+            }
+            LoopPriority::Normal { why } => format!("loop thread at normal priority ({why})"),
+        }
+    }
+}
+
+/// Asks the OS to run the calling thread ahead of ordinary ones, so that a display rendering
+/// on the same cores cannot delay its frames. Unix needs the permission for it (root,
+/// CAP_SYS_NICE, or an rtprio limit such as `@audio - rtprio 95` in
+/// /etc/security/limits.conf); without it the thread stays as it was and the reason is returned.
+pub fn raise_loop_priority() -> LoopPriority {
+    use thread_priority::{ThreadPriority, ThreadPriorityValue};
+    #[cfg(unix)]
+    let r = {
+        use thread_priority::unix::{
+            RealtimeThreadSchedulePolicy, ThreadSchedulePolicy, set_thread_priority_and_policy, thread_native_id,
+        };
+        match ThreadPriorityValue::try_from(LOOP_RT_PRIORITY) {
+            Ok(v) => set_thread_priority_and_policy(
+                thread_native_id(),
+                ThreadPriority::Crossplatform(v),
+                ThreadSchedulePolicy::Realtime(RealtimeThreadSchedulePolicy::Fifo),
+            ),
+            Err(_) => Err(thread_priority::Error::Priority("out of range")),
+        }
+    };
+    #[cfg(not(unix))]
+    let r = thread_priority::set_current_thread_priority(ThreadPriority::Max);
+    match r {
+        Ok(()) => LoopPriority::RealTime,
+        // EPERM
+        Err(thread_priority::Error::OS(1)) => LoopPriority::Normal {
+            why: "real-time scheduling not permitted: run as root, grant CAP_SYS_NICE, or set an rtprio limit".into(),
+        },
+        Err(e) => LoopPriority::Normal { why: format!("real-time scheduling refused: {e}") },
+    }
+}
+
 /// A clock that moves only when told: [`Clock::sleep_until`] jumps to the deadline plus a set
 /// lateness, and work is simulated with [`ManualClock::advance`]. For tests of the real-time
 /// loop that must not depend on the machine's load, and to step it as fast as possible.

@@ -91,10 +91,17 @@ pub enum ContactKind {
         max_steer_rad: f64,
         /// Its brake.
         brake: BrakeGroup,
+        /// Its tyre's diameter \[m\]: drawn by the 3-D model; the physics touches the ground at
+        /// the contact point only.
+        wheel_diameter_m: f64,
     },
     /// A point of the structure (wing tip, tail, nose, propeller disc): touching it is a crash.
     Structure,
 }
+
+/// A wheel's tyre diameter when `[[gear]]` gives none: 2.75 in, the size R/C aircraft of a few
+/// kilograms fly on \[m\].
+pub const DEFAULT_WHEEL_DIAMETER_M: f64 = 0.07;
 
 /// How wheels slide.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -1,6 +1,8 @@
 //! Test helpers: the one way to reach `../shared`, and a small MAT v5 writer for fixtures.
 #![allow(dead_code)]
 
+pub mod fg;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 

@@ -13,7 +13,8 @@ pub fn to_ac3d(b: [f64; 3]) -> [f64; 3] {
     [-b[0] + 0.0, -b[2] + 0.0, -b[1] + 0.0]
 }
 
-/// The AC3D text of `parts`: one grey material, each part an object of triangles (shaded,
+/// The AC3D text of `parts`: three materials (airframe, control surface, dark for the gear and
+/// the propeller), each part an object of triangles (shaded,
 /// one-sided: every part is closed).
 pub fn ac3d(parts: &[Part]) -> String {
     let mut s = String::from("AC3Db\n");
@@ -23,9 +24,15 @@ pub fn ac3d(parts: &[Part]) -> String {
     s.push_str(
         "MATERIAL \"control\" rgb 0.9 0.45 0.1  amb 0.4 0.2 0.05  emis 0 0 0  spec 0.2 0.2 0.2  shi 16  trans 0\n",
     );
+    s.push_str("MATERIAL \"dark\" rgb 0.12 0.12 0.12  amb 0.1 0.1 0.1  emis 0 0 0  spec 0.1 0.1 0.1  shi 8  trans 0\n");
     let _ = writeln!(s, "OBJECT world\nkids {}", parts.len());
     for p in parts {
-        let mat = u8::from(matches!(p.motion, crate::model::Motion::Hinged { .. }));
+        // airframe white, control surfaces orange, wheels, legs and propeller dark
+        let mat = match (p.role, p.motion) {
+            (_, crate::model::Motion::Hinged { .. }) => 1,
+            (crate::model::Role::Lifting(_) | crate::model::Role::Body, _) => 0,
+            _ => 2,
+        };
         let _ = writeln!(s, "OBJECT poly\nname \"{}\"", p.name);
         let _ = writeln!(s, "numvert {}", p.mesh.vertices.len());
         for v in &p.mesh.vertices {

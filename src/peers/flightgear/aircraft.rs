@@ -1,6 +1,7 @@
 //! The package as a FlightGear aircraft directory `Aircraft/NAME/`: `Models/NAME.ac` (the
 //! model's parts, [`super::ac3d`]), `Models/NAME.xml` (the animations: every flap turning about
-//! its hinge line from the surface positions x2c sends in FGNetFDM) and `NAME-set.xml` (no
+//! its hinge line from the surface positions x2c sends in FGNetFDM, the propeller spinning at
+//! the engine's rpm, the first three wheels moving up with their struts' compression) and `NAME-set.xml` (no
 //! flight model of FlightGear's own: x2c flies it; a chase view and an R/C pilot's field view).
 //!
 //! FGNetFDM's surfaces reach FlightGear as `/surface-positions/elevator-pos-norm`,
@@ -29,13 +30,14 @@ pub enum FlapControl {
 /// Which control turns a part, by its surface's attitude and its deflection.
 pub fn flap_control(part: &Part) -> Option<FlapControl> {
     let Motion::Hinged { symmetric, .. } = part.motion else { return None };
-    let n = part.plane_normal;
+    let l = part.lifting()?;
+    let n = l.plane_normal;
     Some(if n[2].abs() < 0.5 {
         // the plane's normal lies near horizontal: the surface stands near vertical
         FlapControl::Rudder
     } else if !symmetric {
         FlapControl::Aileron
-    } else if part.surface > 0 {
+    } else if l.surface > 0 {
         FlapControl::Elevator
     } else {
         FlapControl::Flap
@@ -67,7 +69,7 @@ fn animation(part: &Part, control: FlapControl, l: &ControlLimits) -> Option<(&'
         // the right aileron's +1 is x2c's aileron at its positive limit (right trailing edge
         // down); the left aileron's +1 is x2c's negative limit, which raises the right one and
         // lowers the left one by as much
-        FlapControl::Aileron if !part.mirrored => (
+        FlapControl::Aileron if !part.lifting().is_some_and(|l| l.mirrored) => (
             "surface-positions/right-aileron-pos-norm",
             [te_down * deg(l.aileron_rad[0]), te_down * deg(l.aileron_rad[1])],
         ),
@@ -97,6 +99,37 @@ pub fn model_xml(name: &str, parts: &[Part], limits: &ControlLimits) -> String {
     );
     let _ = writeln!(s, "<PropertyList>\n  <path>{}.ac</path>", xml_escape(name));
     for p in parts {
+        match p.motion {
+            Motion::Spin { hub_m, axis, counterclockwise } => {
+                // FlightGear's spin turns `factor` x rpm revolutions a minute, right-handed about
+                // the axis: clockwise seen from behind is right-handed about the thrust
+                let (c, a) = (to_fg(hub_m), to_fg(axis));
+                let _ = writeln!(
+                    s,
+                    "  <animation>\n    <type>spin</type>\n    <object-name>{}</object-name>\n    <property>engines/engine[0]/rpm</property>\n    <factor>{}</factor>\n    <center><x-m>{:.6}</x-m><y-m>{:.6}</y-m><z-m>{:.6}</z-m></center>\n    <axis><x>{:.6}</x><y>{:.6}</y><z>{:.6}</z></axis>\n  </animation>",
+                    xml_escape(&p.name),
+                    if counterclockwise { -1 } else { 1 },
+                    c[0],
+                    c[1],
+                    c[2],
+                    a[0],
+                    a[1],
+                    a[2]
+                );
+                continue;
+            }
+            // FGNetFDM carries three wheels' compression, in feet (see super::display)
+            Motion::Compress { wheel } if wheel < 3 => {
+                let _ = writeln!(
+                    s,
+                    "  <animation>\n    <type>translate</type>\n    <object-name>{}</object-name>\n    <property>gear/gear[{wheel}]/compression-norm</property>\n    <factor>{}</factor>\n    <axis><x>0</x><y>0</y><z>1</z></axis>\n  </animation>",
+                    xml_escape(&p.name),
+                    crate::units::M_PER_FT
+                );
+                continue;
+            }
+            _ => {}
+        }
         let Some(control) = flap_control(p) else { continue };
         let Some((prop, [at_minus, at_plus])) = animation(p, control, limits) else { continue };
         let Motion::Hinged { hinge_m, .. } = p.motion else { continue };
@@ -120,6 +153,26 @@ pub fn model_xml(name: &str, parts: &[Part], limits: &ControlLimits) -> String {
     s.push_str("</PropertyList>\n");
     s
 }
+
+/// The chase view's name in FlightGear's view list.
+pub const CHASE_VIEW_NAME: &str = "x2c chase";
+/// The R/C field view's name; the aircraft starts in it (its `-set.xml`'s Nasal selects it
+/// once FlightGear's views are set up: `--prop:/sim/current-view/view-number` at start-up is
+/// reset by FlightGear).
+pub const FIELD_VIEW_NAME: &str = "x2c R/C field";
+
+/// The field view's widest field of view \[deg\]: a close aircraft is seen at this.
+pub const FIELD_VIEW_FOV_DEG: f64 = 40.0;
+/// The field view zooms in (down to [`FIELD_ZOOM_MIN_FOV_DEG`]) to keep the aircraft's span this
+/// fraction of the view's width, as a pilot's eye (about 60 pixels a degree) resolves an
+/// aircraft a screen of 16 pixels a degree would lose: at 300 m the X-2C is then about 70
+/// pixels wide on a 640-pixel screen.
+pub const FIELD_ZOOM_SPAN_FRACTION: f64 = 0.15;
+/// See [`FIELD_ZOOM_SPAN_FRACTION`] \[deg\].
+pub const FIELD_ZOOM_MIN_FOV_DEG: f64 = 5.0;
+
+/// The chase view's view number in FlightGear 2020.3 (see [`FIELD_VIEW_NUMBER`]).
+pub const CHASE_VIEW_NUMBER: u32 = 8;
 
 /// The field view's view number in FlightGear 2020.3: FlightGear numbers the views in their
 /// order, and its own eight come before the aircraft's (the chase view is 8).
@@ -145,20 +198,40 @@ pub fn field_eye(lat_lon_deg: [f64; 2], heading_deg: f64, field_elevation_m: f64
     [lat, lon, (field_elevation_m + 1.7) / crate::units::M_PER_FT]
 }
 
-/// `NAME-set.xml`: the model, no flight model of FlightGear's (x2c flies it over FGNetFDM), a
-/// chase view behind and above the aircraft (view 100), and the R/C field view (view 101): a
-/// fixed eye on the ground at `eye` (latitude, longitude in deg, altitude in ft), looking at
-/// the aircraft.
-pub fn set_xml(name: &str, span_m: f64, eye: [f64; 3]) -> String {
+/// Who flies the aircraft in FlightGear.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlightModel {
+    /// x2c, over FGNetFDM: FlightGear's own flight model is off (`null`).
+    X2c,
+    /// FlightGear's JSBSim, with the aircraft file `x2c export jsbsim` wrote beside it.
+    Jsbsim,
+}
+
+/// `NAME-set.xml`: the model at `model_path` (FlightGear's path, `Aircraft/NAME/Models/NAME.xml`),
+/// the flight model, a chase view behind and above the aircraft (view 100), and the R/C field
+/// view (view 101): a fixed eye on the ground at `eye` (latitude, longitude in deg, altitude in
+/// ft), looking at the aircraft, which it starts in.
+pub fn set_xml(name: &str, model_path: &str, fdm: FlightModel, span_m: f64, eye: [f64; 3]) -> String {
     let n = xml_escape(name);
-    let chase_m = (3.0 * span_m).max(5.0);
+    let model = xml_escape(model_path);
+    let fdm = match fdm {
+        FlightModel::X2c => "<flight-model>null</flight-model>".to_string(),
+        FlightModel::Jsbsim => format!("<flight-model>jsb</flight-model>\n    <aero>{n}</aero>"),
+    };
+    // FlightGear's lookat offsets: y up, z forward (its own chase view sits at -25 m)
+    let chase_m = (2.5 * span_m).max(5.0);
     format!(
-        "<?xml version=\"1.0\"?>\n<!-- Written by x2c export flightgear. -->\n<PropertyList>\n  <sim>\n    <description>{n} (x2c)</description>\n    <author>x2c export flightgear</author>\n    <flight-model>null</flight-model>\n    <model>\n      <path>Aircraft/{n}/Models/{n}.xml</path>\n    </model>\n    <x2c>\n      <field-eye>\n        <latitude-deg type=\"double\">{:.8}</latitude-deg>\n        <longitude-deg type=\"double\">{:.8}</longitude-deg>\n        <altitude-ft type=\"double\">{:.2}</altitude-ft>\n        <roll-deg type=\"double\">0</roll-deg>\n        <pitch-deg type=\"double\">0</pitch-deg>\n        <heading-deg type=\"double\">0</heading-deg>\n      </field-eye>\n    </x2c>\n    <view n=\"100\">\n      <name>x2c chase</name>\n      <type>lookat</type>\n      <internal type=\"bool\">false</internal>\n      <config>\n        <from-model type=\"bool\">true</from-model>\n        <at-model type=\"bool\">true</at-model>\n        <x-offset-m>0</x-offset-m>\n        <y-offset-m>{:.2}</y-offset-m>\n        <z-offset-m>{chase_m:.2}</z-offset-m>\n        <default-field-of-view-deg>55</default-field-of-view-deg>\n      </config>\n    </view>\n    <view n=\"101\">\n      <name>x2c R/C field</name>\n      <type>lookat</type>\n      <internal type=\"bool\">false</internal>\n      <config>\n        <eye-fixed type=\"bool\">true</eye-fixed>\n        <eye-lat-deg-path>/sim/x2c/field-eye/latitude-deg</eye-lat-deg-path>\n        <eye-lon-deg-path>/sim/x2c/field-eye/longitude-deg</eye-lon-deg-path>\n        <eye-alt-ft-path>/sim/x2c/field-eye/altitude-ft</eye-alt-ft-path>\n        <eye-roll-deg-path>/sim/x2c/field-eye/roll-deg</eye-roll-deg-path>\n        <eye-pitch-deg-path>/sim/x2c/field-eye/pitch-deg</eye-pitch-deg-path>\n        <eye-heading-deg-path>/sim/x2c/field-eye/heading-deg</eye-heading-deg-path>\n        <at-model type=\"bool\">true</at-model>\n        <at-model-idx type=\"int\">0</at-model-idx>\n        <ground-level-nearplane-m type=\"double\">0.5</ground-level-nearplane-m>\n        <default-field-of-view-deg type=\"double\">40</default-field-of-view-deg>\n      </config>\n    </view>\n  </sim>\n</PropertyList>\n",
+        "<?xml version=\"1.0\"?>\n<!-- Written by x2c export flightgear. -->\n<PropertyList>\n  <sim>\n    <description>{n} (x2c)</description>\n    <author>x2c export flightgear</author>\n    {fdm}\n    <model>\n      <path>{model}</path>\n    </model>\n    <x2c>\n      <field-eye>\n        <latitude-deg type=\"double\">{:.8}</latitude-deg>\n        <longitude-deg type=\"double\">{:.8}</longitude-deg>\n        <altitude-ft type=\"double\">{:.2}</altitude-ft>\n        <roll-deg type=\"double\">0</roll-deg>\n        <pitch-deg type=\"double\">0</pitch-deg>\n        <heading-deg type=\"double\">0</heading-deg>\n      </field-eye>\n      <start-view type=\"string\">{FIELD_VIEW_NAME}</start-view>\n      <field-zoom>\n        <enabled type=\"bool\">true</enabled>\n        <span-m type=\"double\">{span_m:.4}</span-m>\n        <span-fraction type=\"double\">{FIELD_ZOOM_SPAN_FRACTION}</span-fraction>\n        <min-fov-deg type=\"double\">{FIELD_ZOOM_MIN_FOV_DEG}</min-fov-deg>\n        <max-fov-deg type=\"double\">{FIELD_VIEW_FOV_DEG}</max-fov-deg>\n      </field-zoom>\n    </x2c>\n    <view n=\"100\">\n      <name>{CHASE_VIEW_NAME}</name>\n      <type>lookat</type>\n      <internal type=\"bool\">false</internal>\n      <config>\n        <from-model type=\"bool\">true</from-model>\n        <at-model type=\"bool\">true</at-model>\n        <x-offset-m>0</x-offset-m>\n        <y-offset-m>{:.2}</y-offset-m>\n        <z-offset-m>-{chase_m:.2}</z-offset-m>\n        <default-field-of-view-deg>55</default-field-of-view-deg>\n      </config>\n    </view>\n    <view n=\"101\">\n      <name>{FIELD_VIEW_NAME}</name>\n      <type>lookat</type>\n      <internal type=\"bool\">false</internal>\n      <config>\n        <eye-fixed type=\"bool\">true</eye-fixed>\n        <eye-lat-deg-path>/sim/x2c/field-eye/latitude-deg</eye-lat-deg-path>\n        <eye-lon-deg-path>/sim/x2c/field-eye/longitude-deg</eye-lon-deg-path>\n        <eye-alt-ft-path>/sim/x2c/field-eye/altitude-ft</eye-alt-ft-path>\n        <eye-roll-deg-path>/sim/x2c/field-eye/roll-deg</eye-roll-deg-path>\n        <eye-pitch-deg-path>/sim/x2c/field-eye/pitch-deg</eye-pitch-deg-path>\n        <eye-heading-deg-path>/sim/x2c/field-eye/heading-deg</eye-heading-deg-path>\n        <at-model type=\"bool\">true</at-model>\n        <at-model-idx type=\"int\">0</at-model-idx>\n        <ground-level-nearplane-m type=\"double\">0.5</ground-level-nearplane-m>\n        <default-field-of-view-deg type=\"double\">{FIELD_VIEW_FOV_DEG}</default-field-of-view-deg>\n      </config>\n    </view>\n  </sim>\n  <nasal>\n    <x2c>\n      <script><![CDATA[\n# x2c: start in /sim/x2c/start-view (the R/C field view unless set otherwise, e.g.\n# --prop:/sim/x2c/start-view=\"{CHASE_VIEW_NAME}\"), once FlightGear's views are set up\nvar x2c_start_view = setlistener(\"/sim/signals/fdm-initialized\", func {{\n  removelistener(x2c_start_view);\n  settimer(func {{\n    var n = view.indexof(getprop(\"/sim/x2c/start-view\") or \"\");\n    if (n != nil) view.setView(n);\n    x2c_zoom();\n  }}, 0.5);\n}});\n# the field view zooms as a pilot's eye does: the aircraft's span stays /sim/x2c/field-zoom/\n# span-fraction of the view's width, the field of view within its limits (off: set enabled false)\nvar x2c_zoom = func {{\n  var z = props.globals.getNode(\"/sim/x2c/field-zoom\");\n  if (getprop(\"/sim/current-view/name\") == \"{FIELD_VIEW_NAME}\" and z.getValue(\"enabled\")) {{\n    var e = props.globals.getNode(\"/sim/x2c/field-eye\");\n    var eye = geo.Coord.new().set_latlon(e.getValue(\"latitude-deg\"), e.getValue(\"longitude-deg\"), e.getValue(\"altitude-ft\") * FT2M);\n    var d = math.max(eye.direct_distance_to(geo.aircraft_position()), 1);\n    var fov = z.getValue(\"span-m\") / (z.getValue(\"span-fraction\") * d) * R2D;\n    setprop(\"/sim/current-view/field-of-view\", math.min(z.getValue(\"max-fov-deg\"), math.max(z.getValue(\"min-fov-deg\"), fov)));\n  }}\n  settimer(x2c_zoom, 0.1);\n}};\n]]></script>\n    </x2c>\n  </nasal>\n</PropertyList>\n",
         eye[0],
         eye[1],
         eye[2],
         0.25 * chase_m
     )
+}
+
+/// Where FlightGear finds the model of aircraft `name`.
+pub fn model_path(name: &str) -> String {
+    format!("Aircraft/{name}/Models/{name}.xml")
 }
 
 /// The files of `Aircraft/NAME/` (relative paths, contents).
@@ -168,11 +241,12 @@ pub fn aircraft_files(
     limits: &ControlLimits,
     span_m: f64,
     eye: [f64; 3],
+    fdm: FlightModel,
 ) -> Vec<(PathBuf, String)> {
     vec![
         (PathBuf::from(format!("Models/{name}.ac")), super::ac3d::ac3d(parts)),
         (PathBuf::from(format!("Models/{name}.xml")), model_xml(name, parts, limits)),
-        (PathBuf::from(format!("{name}-set.xml")), set_xml(name, span_m, eye)),
+        (PathBuf::from(format!("{name}-set.xml")), set_xml(name, &model_path(name), fdm, span_m, eye)),
     ]
 }
 
@@ -206,6 +280,43 @@ mod tests {
     }
 
     #[test]
+    fn the_propeller_spins_at_the_engine_rpm_and_the_wheels_ride_their_struts() {
+        let pkg = crate::package::Package::embedded().unwrap();
+        let ac = pkg.aircraft().unwrap();
+        let (a, _) = crate::model::Airframe::of(&pkg, &ac).unwrap().unwrap();
+        let parts = crate::model::parts(&a);
+        let xml = model_xml("x2c", &parts, &ac.controls);
+        let doc = roxmltree::Document::parse(&xml).unwrap();
+        let text = |n: roxmltree::Node<'_, '_>, tag: &str| {
+            n.descendants().find(|c| c.has_tag_name(tag)).and_then(|c| c.text()).unwrap_or("").to_string()
+        };
+        let anims: Vec<_> = doc.descendants().filter(|n| n.has_tag_name("animation")).collect();
+        let spin: Vec<_> = anims.iter().filter(|n| text(**n, "type") == "spin").collect();
+        assert_eq!(spin.len(), 1);
+        let sp = *spin[0];
+        assert_eq!(text(sp, "object-name"), "propeller");
+        assert_eq!(text(sp, "property"), "engines/engine[0]/rpm");
+        // the X-2C's pusher turns counter-clockwise seen from behind: left-handed about the thrust
+        assert_eq!(text(sp, "factor"), "-1");
+        let num = |n: roxmltree::Node<'_, '_>, tag: &str| text(n, tag).parse::<f64>().unwrap();
+        // the hub 0.324 m aft of the c.g. is +0.324 in FlightGear's x (aft); the thrust forward
+        assert!((num(sp, "x-m") - 0.324).abs() < 1e-9 && num(sp, "x") == -1.0);
+        let ride: Vec<_> = anims.iter().filter(|n| text(**n, "type") == "translate").collect();
+        let names: Vec<String> = ride.iter().map(|n| text(**n, "object-name")).collect();
+        assert_eq!(names, ["nose-wheel", "left_main-wheel", "right_main-wheel"]);
+        for (k, n) in ride.iter().enumerate() {
+            assert_eq!(text(**n, "property"), format!("gear/gear[{k}]/compression-norm"));
+            // FGNetFDM's compression is in feet; up is FlightGear's +z
+            assert_eq!((num(**n, "factor"), num(**n, "z")), (crate::units::M_PER_FT, 1.0));
+        }
+        // every object an animation names is in the AC3D file
+        let ac3d = super::super::ac3d::ac3d(&parts);
+        for a in &anims {
+            assert!(ac3d.contains(&format!("name \"{}\"", text(*a, "object-name"))));
+        }
+    }
+
+    #[test]
     fn the_field_eye_stands_behind_and_left_of_the_start() {
         // facing east: behind is west, left is north
         let [lat, lon, alt_ft] = field_eye([21.3, -157.9], 90.0, 4.0);
@@ -227,7 +338,7 @@ mod tests {
             let Motion::Hinged { hinge_m, .. } = p.motion else { panic!() };
             // the trailing-edge-down angle at FlightGear's +1 on each side
             let down_at_plus = hi * (hinge_m[1][1] - hinge_m[0][1]).signum();
-            if p.mirrored {
+            if p.lifting().unwrap().mirrored {
                 // left +1: x2c's negative aileron, the left trailing edge down by its size
                 assert!(prop.contains("left") && (down_at_plus - (-l.aileron_rad[0]).to_degrees()).abs() < 1e-9);
             } else {

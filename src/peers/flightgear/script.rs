@@ -20,8 +20,6 @@ pub struct LaunchOptions {
     pub heading_deg: f64,
     /// Where FlightGear looks for extra aircraft (`--fg-aircraft`).
     pub fg_aircraft_dir: Option<String>,
-    /// The view to start in (FlightGear's `/sim/current-view/view-number`).
-    pub view_number: Option<u32>,
 }
 
 /// Checks the options that become command-line text.
@@ -47,9 +45,6 @@ pub fn fg_options(o: &LaunchOptions) -> Vec<String> {
     ];
     if let Some(dir) = &o.fg_aircraft_dir {
         v.push(format!("--fg-aircraft={dir}"));
-    }
-    if let Some(n) = o.view_number {
-        v.push(format!("--prop:/sim/current-view/view-number={n}"));
     }
     if let Some(p) = o.ctrls_port {
         v.push(format!("--native-ctrls=socket,out,30,127.0.0.1,{p},udp"));

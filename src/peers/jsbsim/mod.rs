@@ -321,6 +321,34 @@ fn surface_channel(
     s
 }
 
+/// The surfaces for FlightGear's display: JSBSim's `fcs/*-pos-norm`, which FlightGear's JSBSim
+/// copies to `/surface-positions/*-pos-norm`, each side of x2c's angle scaled by its own limit
+/// and with the signs `x2c fly` sends in FGNetFDM ([`crate::peers::flightgear::display`]):
+/// elevator +1 trailing edge down, right aileron +1 its trailing edge down and the left one
+/// opposite, rudder +1 nose right. Only the exported model's animations read them.
+fn display_channel(l: &crate::sim::aircraft::ControlLimits) -> String {
+    let mut s = String::from("    <channel name=\"display\">\n");
+    for (name, input, limits, outputs) in [
+        ("elevator", "elevator", l.elevator_rad, [("elevator", 1.0)].as_slice()),
+        ("aileron", "aileron", l.aileron_rad, [("right-aileron", 1.0), ("left-aileron", -1.0)].as_slice()),
+        ("rudder", "rudder", l.rudder_rad, [("rudder", -1.0)].as_slice()),
+    ] {
+        let _ = writeln!(
+            s,
+            "      <aerosurface_scale name=\"fcs/x2c/{name}-display\">\n        <input>fcs/x2c/{input}-rad</input>\n        <zero_centered>true</zero_centered>\n        <domain><min>{:.17e}</min><max>{:.17e}</max></domain>\n        <range><min>-1</min><max>1</max></range>\n      </aerosurface_scale>",
+            limits[0], limits[1]
+        );
+        for (out, gain) in outputs {
+            let _ = writeln!(
+                s,
+                "      <pure_gain name=\"fcs/x2c/{out}-display\">\n        <input>fcs/x2c/{name}-display</input>\n        <gain>{gain}</gain>\n        <output>fcs/{out}-pos-norm</output>\n      </pure_gain>"
+            );
+        }
+    }
+    s.push_str("    </channel>\n");
+    s
+}
+
 /// x2c's SAS ([`crate::sim::control::Sas`]) as a JSBSim channel: each surface's term in x2c's
 /// angle and sign, off until `fcs/x2c/sas-on` is 1. With `execrate` n it runs every n-th frame
 /// and holds its output in between; JSBSim counts from `run_ic`, which runs it once, so it
@@ -509,6 +537,7 @@ pub fn aircraft_xml(ac: &Aircraft, opt: &ExportOptions) -> String {
             "    <channel name=\"steering\">\n      <pure_gain name=\"fcs/x2c/steer\">\n        <input>{input}</input>\n        <gain>1</gain>\n        <clipto><min>-1</min><max>1</max></clipto>\n        <output>fcs/steer-cmd-norm</output>\n      </pure_gain>\n    </channel>"
         );
     }
+    x.push_str(&display_channel(l));
     let _ = writeln!(x, "  </flight_control>");
     // aerodynamics
     let _ = writeln!(x, "  <aerodynamics>");
@@ -566,16 +595,6 @@ pub fn aircraft_xml(ac: &Aircraft, opt: &ExportOptions) -> String {
     x
 }
 
-/// A minimal FlightGear `NAME-set.xml`: JSBSim with this aircraft file, displayed with the
-/// `model` FlightGear already has (the UFO by default).
-pub fn set_xml(ac: &Aircraft, model_path: &str) -> String {
-    let name = xml_escape(&ac.name);
-    format!(
-        "<?xml version=\"1.0\"?>\n<!-- Written by x2c; see docs/jsbsim.md. -->\n<PropertyList>\n  <sim>\n    <description>{name} (x2c export)</description>\n    <author>x2c export</author>\n    <flight-model>jsb</flight-model>\n    <aero>{name}</aero>\n    <model>\n      <path>{}</path>\n    </model>\n  </sim>\n</PropertyList>\n",
-        xml_escape(model_path)
-    )
-}
-
 /// `<ground_reactions>`: the package's contacts (wheels as BOGEY, structural points as
 /// STRUCTURE) in the structural frame from AERORP (x aft, y right, z up, ft), or, for a package
 /// without gear, three display-only contacts well below the c.g. so that FlightGear can place
@@ -605,7 +624,7 @@ fn ground_reactions(ac: &Aircraft, cg: &[f64; 3], weight_lbf: f64) -> String {
     for c in &ac.ground.contacts {
         let p = [cg[0] - ft(c.position_m.x), cg[1] + ft(c.position_m.y), cg[2] - ft(c.position_m.z)];
         let (kind, steer_deg, group) = match c.kind {
-            ContactKind::Wheel { steer, max_steer_rad, brake } => (
+            ContactKind::Wheel { steer, max_steer_rad, brake, .. } => (
                 "BOGEY",
                 if steer == Steer::Fixed { 0.0 } else { max_steer_rad.to_degrees() },
                 match brake {
