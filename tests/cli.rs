@@ -130,9 +130,14 @@ fn batch_runs_in_parallel_and_summarises() {
     run_ok(&["run", "--batch", list.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     let s = std::fs::read_to_string(&out).unwrap();
     let lines: Vec<&str> = s.lines().collect();
-    assert_eq!(lines.len(), 4, "{s}");
+    assert_eq!(lines.len(), 5, "{s}");
+    // the tag, the header, a row per run with its index
+    assert!(lines[0].starts_with("# x2c batch summary; plan sha256:") && lines[0].ends_with("; runs 3"), "{s}");
+    assert!(lines[1].starts_with("run,name,ok,stop,"));
     assert!(
-        lines[1].starts_with("slow,true") && lines[2].starts_with("fast,true") && lines[3].starts_with("windy,true")
+        lines[2].starts_with("0,slow,true")
+            && lines[3].starts_with("1,fast,true")
+            && lines[4].starts_with("2,windy,true")
     );
     // the SAS flies single runs only: asked of a batch, refused, nothing written
     let o = x2c()

@@ -1,7 +1,7 @@
 //! The newcomer's path, end to end: docs/new-aircraft.md followed exactly as written on a copy
 //! of ../shared/tornado/x2c-v6 (files renamed `x2c-` -> `myplane-`): new, import, cd0, check,
 //! trim, a doublet run, plot, fly, a take-off and a landing, a stall, the propeller and `x2c perf`,
-//! turbulence, a gust and a Monte-Carlo batch.
+//! turbulence, a gust and a Monte-Carlo batch, its shards merged and a Slurm job array.
 //! Every `sh` block's commands are run in order in a temporary
 //! directory; every line of the `text` block after it (but `...`) must appear in the output.
 //! Then the results are checked for sense.
@@ -140,12 +140,18 @@ fn the_tutorial_as_written_gives_the_documented_result() {
     let gust = common::read_columns(&d.join("gust.csv"));
     assert!(gust["wind_down_mps"].iter().any(|w| *w < -2.5), "the 10 ft/s up-gust is in the record");
     let mc = std::fs::read_to_string(d.join("mc.csv")).unwrap();
-    assert_eq!(mc.lines().count(), 41, "40 runs and the header");
-    let row = mc.lines().find(|l| l.starts_with("doublet#7,")).unwrap();
-    let final_alt: f64 = row.split(',').nth(4).unwrap().parse().unwrap();
+    assert_eq!(mc.lines().count(), 42, "the tag, the header and 40 runs");
+    let row = mc.lines().find(|l| l.split(',').nth(1) == Some("doublet#7")).unwrap();
+    let final_alt: f64 = row.split(',').nth(5).unwrap().parse().unwrap();
     let replay = common::read_columns(&d.join("doublet-7.csv"));
     assert_eq!(*replay["alt_ft"].last().unwrap(), final_alt, "the replay ends where the summary says");
     assert!(d.join("mc-stats.csv").exists());
+    // the two shards merged are the unsharded study, byte for byte, and so are the statistics
+    assert_eq!(std::fs::read(d.join("merged.csv")).unwrap(), mc.as_bytes());
+    assert_eq!(std::fs::read(d.join("merged-stats.csv")).unwrap(), std::fs::read(d.join("mc-stats.csv")).unwrap());
+    for f in ["array.sh", "merge.sh", "submit.sh"] {
+        assert!(d.join("cluster").join(f).is_file(), "{f}");
+    }
     for f in ["ground_height_speed", "ground_pitch_controls", "gear_loads"] {
         let p = d.join(format!("ground-plots/{f}.png"));
         assert!(std::fs::metadata(&p).map(|m| m.len() > 10_000).unwrap_or(false), "{}", p.display());

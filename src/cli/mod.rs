@@ -8,6 +8,7 @@ mod fgscript;
 mod fly;
 mod import;
 mod joystick;
+mod merge;
 mod modes;
 mod new;
 mod perf;
@@ -15,6 +16,7 @@ mod plot;
 mod propeller;
 mod run;
 mod sitl;
+mod slurm;
 mod stall;
 mod trim;
 mod turbulence;
@@ -57,6 +59,8 @@ enum Command {
     Joystick(joystick::JoystickArgs),
     Turbulence(turbulence::TurbulenceArgs),
     Sitl(sitl::SitlArgs),
+    Merge(merge::MergeArgs),
+    Slurm(slurm::SlurmArgs),
 }
 
 /// Parses the command line.
@@ -83,6 +87,8 @@ pub fn run(args: Args) -> Result<u8> {
         Command::Fly(a) => fly::run(a),
         Command::Turbulence(a) => turbulence::run(a),
         Command::Sitl(a) => sitl::run(a),
+        Command::Merge(a) => merge::run(a),
+        Command::Slurm(a) => slurm::run(a),
         Command::FgScript(a) => fgscript::run(a),
         Command::Joystick(a) => joystick::run(a),
     }

@@ -37,6 +37,9 @@ use x2c::units;
 /// --batch PLAN runs many cases in parallel and writes one summary row per run; a plan's
 /// [dispersion] makes it a Monte-Carlo study (each run's seed and draws in its row, their
 /// statistics in OUT-stats.csv; --only NAME flies one run again with its time history).
+/// --shard I/N flies one shard of the plan (`x2c merge` joins the shards into the unsharded
+/// summary, `x2c slurm` writes them as a Slurm job array); a killed batch started again resumes
+/// from OUT.partial. A run that crashes is a result: the batch exits 0.
 ///
 /// Examples:
 ///
@@ -53,6 +56,8 @@ use x2c::units;
 ///   x2c run --maneuver elevator-doublet --turbulence moderate --seed 3 --out rough.csv
 ///
 ///   x2c run --batch aircraft/x2c/plans/monte-carlo.toml --out mc.csv
+///
+///   x2c run --batch aircraft/x2c/plans/monte-carlo.toml --shard 0/4 --out shard-0.csv
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
     #[command(flatten)]
@@ -92,6 +97,17 @@ pub struct RunArgs {
     /// NAME#1 ...) with the same seed and draws, and write its time history to --out.
     #[arg(long, value_name = "NAME", requires = "batch")]
     only: Option<String>,
+    /// With --batch: fly only shard I of N, the runs whose index k (from 0, in plan order) has
+    /// k mod N = I, and write their summary (`x2c merge` joins the shards; `x2c slurm` writes a
+    /// job array of them). A run's result depends only on the plan and k. A killed shard started
+    /// again resumes from OUT.partial, skipping the runs it finished.
+    #[arg(long, value_name = "I/N", requires = "batch", conflicts_with = "only")]
+    shard: Option<String>,
+    /// With --batch: also write every run's time history (the record's columns, after `run`,
+    /// its index, and `name`) to this Parquet file, one per shard, for pandas, polars or DuckDB.
+    /// Needs an x2c built with `--features parquet`.
+    #[arg(long, value_name = "FILE", requires = "batch", conflicts_with = "only")]
+    histories: Option<PathBuf>,
     /// Fly with the package's stability augmentation (its [sas] gains): pitch and yaw
     /// dampers and a roll-attitude hold to wings level, added to the commands each step.
     #[arg(long)]
@@ -267,15 +283,91 @@ fn run_batch(
             }
         });
     }
-    let stats_out = plan.dispersion.as_ref().map(|_| stats_path(out));
+    let shard = match &a.shard {
+        Some(s) => batch::Shard::parse(s).map_err(|e| anyhow::anyhow!("--shard {e}"))?,
+        None => batch::Shard::WHOLE,
+    };
+    // a shard writes no statistics: `x2c merge` does, from all the shards
+    let stats_out = plan.dispersion.as_ref().filter(|_| shard.count == 1).map(|_| stats_path(out));
     if let Some(p) = &stats_out {
         super::guard_overwrite(p, force)?;
     }
-    let progress = bar(plan.runs.len() as u64, "  runs {bar:30} {pos}/{len} {eta}");
-    let results: Vec<RunResult> = runner.run(&|| progress.inc(1));
+    if let Some(h) = &a.histories {
+        super::guard_overwrite(h, force)?;
+        if cfg!(not(feature = "parquet")) {
+            bail!(
+                "--histories needs an x2c built with the parquet feature: cargo build --release --features parquet (it compiles Apache Arrow and Parquet: minutes on two cores)"
+            );
+        }
+    }
+    let tag = runner.tag(shard);
+    let header = runner.header();
+    // the journal: each finished run's row as it comes, so that a killed shard resumes
+    let journal = journal_path(out);
+    let mut done_rows: Vec<(usize, String)> = Vec::new();
+    if journal.exists() && !force {
+        let text = std::fs::read_to_string(&journal).with_context(|| format!("cannot read {}", journal.display()))?;
+        let (f, _torn) = batch::read_summary(&text).map_err(|(line, m)| {
+            anyhow::anyhow!("{}:{line}: {m} (remove it, or give --force to start the shard again)", journal.display())
+        })?;
+        if f.tag != tag || f.header != header {
+            bail!(
+                "{} is the unfinished summary of another plan, setting or shard: remove it, or give --force to start again",
+                journal.display()
+            );
+        }
+        let mut seen = vec![false; tag.runs];
+        for (k, row) in f.rows {
+            if shard.holds(k) && !seen[k] {
+                seen[k] = true;
+                done_rows.push((k, row));
+            }
+        }
+        println!("Resuming {}: {} of its runs are done", journal.display(), done_rows.len());
+        if a.histories.is_some() && !done_rows.is_empty() {
+            println!(
+                "  with --histories they are flown again for their time histories (a Parquet file cannot be appended to)"
+            );
+            done_rows.clear();
+        }
+    }
+    // the journal again, with only its whole rows (a torn last row is dropped)
+    let mut text = format!("{}\n{header}\n", tag.line());
+    for (_, r) in &done_rows {
+        text.push_str(r);
+        text.push('\n');
+    }
+    write_file_atomic(&journal, &text)?;
+    let file = std::fs::OpenOptions::new().append(true).open(&journal)?;
+    let sink = std::sync::Mutex::new((file, None::<std::io::Error>));
+    let finished: std::collections::HashSet<usize> = done_rows.iter().map(|r| r.0).collect();
+    let todo = plan.runs.iter().filter(|r| shard.holds(r.index) && !finished.contains(&r.index)).count();
+    let progress = bar(todo as u64, "  runs {bar:30} {pos}/{len} {eta}");
+    let append = |r: &RunResult| {
+        use std::io::Write;
+        let line = format!("{}\n", runner.row(r));
+        if let Ok(mut g) = sink.lock() {
+            if g.1.is_none() {
+                if let Err(e) = g.0.write_all(line.as_bytes()) {
+                    g.1 = Some(e);
+                }
+            }
+        }
+        progress.inc(1);
+    };
+    let results: Vec<RunResult> = match &a.histories {
+        None => runner.run(shard, &|k| finished.contains(&k), &append),
+        Some(path) => histories(&runner, &plan, shard, &finished, path, &append)?,
+    };
     progress.finish_and_clear();
-    write_file_atomic(out, &batch::summary_csv(&plan, &results))?;
-    let failed = results.iter().filter(|r| r.outcome.is_err()).count();
+    if let Some(e) = sink.into_inner().ok().and_then(|g| g.1) {
+        bail!("cannot write {}: {e}", journal.display());
+    }
+    let mut rows = done_rows;
+    rows.extend(results.iter().map(|r| (r.index, runner.row(r))));
+    write_file_atomic(out, &batch::summary_text(&tag, &header, &mut rows))?;
+    std::fs::remove_file(&journal).with_context(|| format!("cannot remove {}", journal.display()))?;
+    let stopped = rows.iter().filter(|(_, r)| r.split(',').nth(2) != Some("true")).count();
     let no_start: Vec<&RunResult> =
         results.iter().filter(|r| matches!(r.outcome, Err(batch::RunStop::NoStart(_)))).collect();
     for r in no_start.iter().take(5) {
@@ -286,33 +378,109 @@ fn run_batch(
     if no_start.len() > 5 {
         println!("  ... and {} more runs that could not start (stop = no-start in the summary)", no_start.len() - 5);
     }
+    let of = if shard.count > 1 { format!(" of shard {shard}") } else { String::new() };
     println!(
-        "{} runs, {failed} stopped (diverged, crashed or could not start); summary in {}",
-        results.len(),
+        "{} runs{of}, {stopped} stopped (diverged, crashed or could not start); summary in {}",
+        rows.len(),
         out.display()
     );
     if let (Some(d), Some(stats_path)) = (&plan.dispersion, &stats_out) {
-        let stats = batch::statistics(&results, &d.outputs, &d.percentiles);
+        let stats = batch::statistics_of_rows(&header, &rows, &d.outputs, &d.percentiles);
         write_file_atomic(stats_path, &batch::statistics_csv(&stats, &d.percentiles))?;
-        println!("Statistics over the {} runs that finished ({}):", results.len() - failed, stats_path.display());
-        let ps: Vec<String> = d.percentiles.iter().map(|p| format!("p{p}")).collect();
-        println!(
-            "  {:<20} {:>10} {:>10} {}",
-            "output",
-            "mean",
-            "sd",
-            ps.iter().map(|p| format!("{p:>10}")).collect::<String>()
-        );
-        for s in &stats {
-            let pv: String = s.percentiles.iter().map(|(_, v)| format!("{v:>10.3}")).collect();
-            println!("  {:<20} {:>10.3} {:>10.3} {pv}", s.output, s.mean, s.sd);
+        println!("Statistics over the {} runs that finished ({}):", rows.len() - stopped, stats_path.display());
+        print_statistics(&stats, &d.percentiles);
+    }
+    Ok(0)
+}
+
+/// The shard's runs not yet `finished`, flown in chunks (in parallel within one) with their
+/// time histories, written in run order to the Parquet file `path` (atomically); `append` gets
+/// each result in run order.
+#[cfg(feature = "parquet")]
+fn histories(
+    runner: &batch::Batch<'_>,
+    plan: &batch::Plan,
+    shard: batch::Shard,
+    finished: &std::collections::HashSet<usize>,
+    path: &Path,
+    append: &dyn Fn(&RunResult),
+) -> Result<Vec<RunResult>> {
+    use x2c::io::sink::parquet::HistoriesWriter;
+    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let tmp = tempfile::NamedTempFile::new_in(dir).with_context(|| format!("cannot write in {}", dir.display()))?;
+    let file = std::io::BufWriter::new(tmp.reopen()?);
+    let todo: Vec<&batch::PlanRun> =
+        plan.runs.iter().filter(|r| shard.holds(r.index) && !finished.contains(&r.index)).collect();
+    let mut writer = None;
+    let mut file = Some(file);
+    let mut results = Vec::with_capacity(todo.len());
+    for chunk in todo.chunks(8 * rayon::current_num_threads()) {
+        for (r, h) in runner.fly_recorded(chunk) {
+            if writer.is_none() && h.rows() > 0 {
+                let out = file.take().context("the histories file")?;
+                writer = Some(HistoriesWriter::new(out, &h.names)?);
+            }
+            if let Some(w) = writer.as_mut() {
+                w.write(r.index, &r.name, &h)?;
+            }
+            append(&r);
+            results.push(r);
         }
     }
-    Ok(if failed > 0 { 1 } else { 0 })
+    match writer {
+        Some(w) => {
+            use std::io::Write;
+            w.finish()?.flush()?;
+        }
+        // no run flew: an empty file of the record's columns
+        None => {
+            let h = x2c::io::sink::record::History::new(runner.aircraft(), true);
+            let out = file.take().context("the histories file")?;
+            HistoriesWriter::new(out, &h.names)?.finish()?;
+        }
+    }
+    tmp.persist(path).with_context(|| format!("cannot write {}", path.display()))?;
+    println!("Wrote the time histories to {}", path.display());
+    Ok(results)
+}
+
+#[cfg(not(feature = "parquet"))]
+fn histories(
+    _: &batch::Batch<'_>,
+    _: &batch::Plan,
+    _: batch::Shard,
+    _: &std::collections::HashSet<usize>,
+    _: &Path,
+    _: &dyn Fn(&RunResult),
+) -> Result<Vec<RunResult>> {
+    bail!("--histories needs the parquet feature")
+}
+
+/// The statistics as a table on the terminal.
+pub(super) fn print_statistics(stats: &[batch::Statistic], percentiles: &[f64]) {
+    let ps: Vec<String> = percentiles.iter().map(|p| format!("p{p}")).collect();
+    println!(
+        "  {:<20} {:>10} {:>10} {}",
+        "output",
+        "mean",
+        "sd",
+        ps.iter().map(|p| format!("{p:>10}")).collect::<String>()
+    );
+    for s in stats {
+        let pv: String = s.percentiles.iter().map(|(_, v)| format!("{v:>10.3}")).collect();
+        println!("  {:<20} {:>10.3} {:>10.3} {pv}", s.output, s.mean, s.sd);
+    }
+}
+
+/// The journal beside a summary being written: `summary.csv` -> `summary.csv.partial`.
+fn journal_path(out: &Path) -> PathBuf {
+    let mut name = out.file_name().map_or_else(|| "summary.csv".into(), |n| n.to_os_string());
+    name.push(".partial");
+    out.with_file_name(name)
 }
 
 /// The statistics file beside a summary: `summary.csv` -> `summary-stats.csv`.
-fn stats_path(out: &Path) -> PathBuf {
+pub(super) fn stats_path(out: &Path) -> PathBuf {
     let stem = out.file_stem().map_or_else(|| "summary".into(), |s| s.to_string_lossy().into_owned());
     out.with_file_name(format!("{stem}-stats.csv"))
 }

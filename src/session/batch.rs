@@ -352,6 +352,8 @@ pub struct Plan {
     pub runs: Vec<PlanRun>,
     /// The dispersion.
     pub dispersion: Option<Dispersion>,
+    /// The plan file's text (part of the batch's fingerprint).
+    pub text: String,
 }
 
 fn line_of(text: &str, offset: usize) -> usize {
@@ -550,7 +552,7 @@ pub fn parse_plan(path: &Path, text: &str) -> Result<Plan, PlanError> {
             });
         }
     }
-    Ok(Plan { path: path.to_path_buf(), runs, dispersion })
+    Ok(Plan { path: path.to_path_buf(), runs, dispersion, text: text.to_string() })
 }
 
 /// What was drawn for one run: its turbulence seed and each dispersed quantity (SI).
@@ -588,6 +590,8 @@ pub fn draws(plan: &Plan, r: &PlanRun, master: u64) -> Draws {
 pub struct Job {
     /// The run's name.
     pub name: String,
+    /// Its index k in the plan.
+    pub index: usize,
     /// Engine settings (with the run's wind).
     pub config: SimConfig,
     /// Its start.
@@ -728,6 +732,7 @@ impl<'a> Batch<'a> {
             Scripted::new(m.maneuver.clone(), start.controls, r.maneuver.clone().unwrap_or_else(|| "hold trim".into()));
         Ok(Job {
             name: r.name.clone(),
+            index: r.index,
             config: c,
             start,
             driver,
@@ -745,27 +750,419 @@ impl<'a> Batch<'a> {
         m.over(&r.air).over(&self.cli_air).turbulence().is_some()
     }
 
-    /// Flies the runs in parallel; `done` is called after each. Results are in plan order. A
-    /// run that cannot start, diverges or crashes is a result.
-    pub fn run(&self, done: &(dyn Fn() + Sync)) -> Vec<RunResult> {
+    /// Flies run `r` (or says why it cannot start): a result either way.
+    pub fn fly_run(&self, r: &PlanRun) -> RunResult {
+        match self.job(r) {
+            Ok(j) => fly(self.ac, &j),
+            Err((why, draws)) => RunResult {
+                name: r.name.clone(),
+                index: r.index,
+                outcome: Err(RunStop::NoStart(why)),
+                draws,
+                turbulent: self.turbulent(r),
+            },
+        }
+    }
+
+    /// The aircraft the batch flies (before a run's dispersion).
+    pub fn aircraft(&self) -> &Aircraft {
+        self.ac
+    }
+
+    /// Flies `runs` (in parallel) with their time histories (every column of the CSV record and
+    /// the moving air's, so that all runs have the same columns), in the order given. A run that
+    /// cannot start has an empty history.
+    pub fn fly_recorded(&self, runs: &[&PlanRun]) -> Vec<(RunResult, crate::io::sink::record::History)> {
+        runs.par_iter()
+            .map(|r| match self.job(r) {
+                Ok(j) => {
+                    let run_ac = j.aircraft.as_deref().unwrap_or(self.ac);
+                    let mut h = crate::io::sink::record::History::new(run_ac, true);
+                    let mut s = Session::new(run_ac, j.config, j.start.clone(), Box::new(j.driver.clone()))
+                        .with_gusts(&j.gusts);
+                    let outcome = s.run(j.duration_s, 1, &mut h, &mut |_| {}).map_err(RunStop::Stopped);
+                    let turbulent = j.config.env.turbulence.is_some();
+                    (RunResult { name: j.name, index: j.index, outcome, draws: j.draws, turbulent }, h)
+                }
+                Err(_) => (self.fly_run(r), crate::io::sink::record::History::new(self.ac, true)),
+            })
+            .collect()
+    }
+
+    /// Flies the runs of `shard` that `skip` does not name (by index), in parallel; `done` is
+    /// called with each result as it comes (from the thread that flew it). Results are in plan
+    /// order. A run that cannot start, diverges or crashes is a result.
+    pub fn run(
+        &self,
+        shard: Shard,
+        skip: &(dyn Fn(usize) -> bool + Sync),
+        done: &(dyn Fn(&RunResult) + Sync),
+    ) -> Vec<RunResult> {
         self.plan
             .runs
             .par_iter()
+            .filter(|r| shard.holds(r.index) && !skip(r.index))
             .map(|r| {
-                let result = match self.job(r) {
-                    Ok(j) => fly(self.ac, &j),
-                    Err((why, draws)) => RunResult {
-                        name: r.name.clone(),
-                        outcome: Err(RunStop::NoStart(why)),
-                        draws,
-                        turbulent: self.turbulent(r),
-                    },
-                };
-                done();
+                let result = self.fly_run(r);
+                done(&result);
                 result
             })
             .collect()
     }
+
+    /// The summary's columns after [`SUMMARY_HEADER`]: `seed` and the dispersed keys, when the
+    /// plan has a dispersion or any of its runs flies in turbulence (from any source: the plan,
+    /// its manoeuvre, the command line). Decided from the whole plan, so that every shard's
+    /// summary has the same columns.
+    pub fn extra_columns(&self) -> Vec<String> {
+        let turbulent = self.plan.runs.iter().any(|r| self.turbulent(r));
+        if self.plan.dispersion.is_none() && !turbulent {
+            return Vec::new();
+        }
+        let mut v = vec!["seed".to_string()];
+        if let Some(d) = &self.plan.dispersion {
+            v.extend(d.quantities.iter().map(|q| q.0.clone()));
+        }
+        v
+    }
+
+    /// The summary's column header line (no newline).
+    pub fn header(&self) -> String {
+        let mut h = format!("run,{SUMMARY_HEADER}");
+        for c in self.extra_columns() {
+            h.push(',');
+            h.push_str(&c);
+        }
+        h
+    }
+
+    /// One result's summary row (no newline), with the extra columns if the plan has them.
+    pub fn row(&self, r: &RunResult) -> String {
+        summary_row(r, !self.extra_columns().is_empty())
+    }
+
+    /// What a summary of `shard` is of: the batch's fingerprint, its run count, the statistics
+    /// its dispersion asks for.
+    pub fn tag(&self, shard: Shard) -> SummaryTag {
+        let (outputs, percentiles) = self
+            .plan
+            .dispersion
+            .as_ref()
+            .map_or((Vec::new(), Vec::new()), |d| (d.outputs.clone(), d.percentiles.clone()));
+        SummaryTag {
+            fingerprint: self.fingerprint(),
+            runs: self.plan.runs.len(),
+            shard: (shard.count > 1).then_some(shard),
+            outputs,
+            percentiles,
+        }
+    }
+
+    /// SHA-256 (hex) of everything a run's result depends on besides its index: this x2c's
+    /// version, the plan's text, the validated aircraft, the engine's settings, the command
+    /// line's air and gusts, the manoeuvres, the master seed. Two summaries with the same
+    /// fingerprint come from the same batch.
+    pub fn fingerprint(&self) -> String {
+        use sha2::Digest;
+        let mut h = sha2::Sha256::new();
+        h.update(env!("CARGO_PKG_VERSION").as_bytes());
+        h.update(self.plan.text.as_bytes());
+        h.update(format!("{:?}", self.ac).as_bytes());
+        h.update(format!("{:?}{:?}{:?}", self.cfg, self.cli_air, self.cli_gusts).as_bytes());
+        h.update(format!("{:?}{}", self.maneuvers, self.master).as_bytes());
+        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    }
+}
+
+/// Which runs a shard flies: those whose index k has `k mod count == index`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Zero-based.
+    pub index: usize,
+    /// How many shards the plan is split into, >= 1.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole plan.
+    pub const WHOLE: Shard = Shard { index: 0, count: 1 };
+
+    /// `I/N`: zero-based I below N.
+    pub fn parse(s: &str) -> Result<Shard, String> {
+        let bad = || format!("`{s}`: give the shard as I/N, I from 0 to N - 1 (e.g. 0/4)");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count): (usize, usize) =
+            (i.trim().parse().map_err(|_| bad())?, n.trim().parse().map_err(|_| bad())?);
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// Whether run `k` is this shard's.
+    pub fn holds(&self, k: usize) -> bool {
+        k % self.count == self.index
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// A summary's first line: what it is a summary of.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SummaryTag {
+    /// [`Batch::fingerprint`].
+    pub fingerprint: String,
+    /// The plan's run count.
+    pub runs: usize,
+    /// The shard, for a shard's summary.
+    pub shard: Option<Shard>,
+    /// The outputs to take statistics of (the dispersion's), and the percentiles.
+    pub outputs: Vec<String>,
+    /// See [`SummaryTag::outputs`].
+    pub percentiles: Vec<f64>,
+}
+
+const TAG_START: &str = "# x2c batch summary;";
+
+impl SummaryTag {
+    /// The line (no newline).
+    pub fn line(&self) -> String {
+        let mut l = format!("{TAG_START} plan sha256:{}; runs {}", self.fingerprint, self.runs);
+        if !self.outputs.is_empty() {
+            let p: Vec<String> = self.percentiles.iter().map(|p| p.to_string()).collect();
+            l.push_str(&format!("; statistics {}; percentiles {}", self.outputs.join(","), p.join(",")));
+        }
+        if let Some(s) = self.shard {
+            l.push_str(&format!("; shard {s}"));
+        }
+        l
+    }
+
+    /// Reads a tag line back.
+    pub fn parse(line: &str) -> Result<SummaryTag, String> {
+        let not =
+            || "its first line is not an x2c batch summary's (`# x2c batch summary; plan sha256:...`)".to_string();
+        let rest = line.strip_prefix(TAG_START).ok_or_else(not)?;
+        let mut t = SummaryTag {
+            fingerprint: String::new(),
+            runs: 0,
+            shard: None,
+            outputs: Vec::new(),
+            percentiles: Vec::new(),
+        };
+        for part in rest.split(';').map(str::trim) {
+            let (key, value) = part.split_once(' ').ok_or_else(not)?;
+            match key {
+                "plan" => t.fingerprint = value.strip_prefix("sha256:").ok_or_else(not)?.to_string(),
+                "runs" => t.runs = value.parse().map_err(|_| not())?,
+                "statistics" => t.outputs = value.split(',').map(String::from).collect(),
+                "percentiles" => {
+                    t.percentiles = value.split(',').map(|p| p.parse().map_err(|_| not())).collect::<Result<_, _>>()?
+                }
+                "shard" => t.shard = Some(Shard::parse(value)?),
+                _ => return Err(not()),
+            }
+        }
+        if t.fingerprint.len() != 64 {
+            return Err(not());
+        }
+        if t.runs > MAX_RUNS {
+            return Err(format!("runs {}: a plan has at most {MAX_RUNS}", t.runs));
+        }
+        Ok(t)
+    }
+}
+
+/// A summary file, parsed: its tag, its header and its rows by run index.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SummaryFile {
+    /// Its first line.
+    pub tag: SummaryTag,
+    /// Its column header.
+    pub header: String,
+    /// (run index, the row's text without its newline), in file order.
+    pub rows: Vec<(usize, String)>,
+}
+
+/// Reads a summary: the tag, the header, then rows whose first field is the run index (each
+/// with the header's field count). A last line without its newline (a writer killed mid-row)
+/// is left out and its line number returned. The tag's run count (at most [`MAX_RUNS`]) bounds
+/// the rows read.
+pub fn read_summary(text: &str) -> Result<(SummaryFile, Option<usize>), (usize, String)> {
+    let mut lines = text.split_inclusive('\n').enumerate();
+    let (_, tag) = lines.next().ok_or((1, "empty".to_string()))?;
+    let tag = SummaryTag::parse(tag.trim_end_matches(['\n', '\r'])).map_err(|e| (1, e))?;
+    let (_, header) = lines.next().ok_or((2, "no column header".to_string()))?;
+    let header = header.trim_end_matches(['\n', '\r']).to_string();
+    if !header.starts_with("run,name,") {
+        return Err((2, format!("the column header is not a batch summary's: `{header}`")));
+    }
+    let fields = header.split(',').count();
+    let mut rows = Vec::new();
+    let mut torn = None;
+    for (i, l) in lines {
+        if !l.ends_with('\n') {
+            torn = Some(i + 1);
+            break;
+        }
+        let l = l.trim_end_matches(['\n', '\r']);
+        if rows.len() >= tag.runs {
+            return Err((i + 1, format!("more rows than the plan's {} runs", tag.runs)));
+        }
+        let k: usize = l.split(',').next().and_then(|k| k.parse().ok()).ok_or((i + 1, "no run index".to_string()))?;
+        if k >= tag.runs {
+            return Err((i + 1, format!("run {k}: the plan has {} runs", tag.runs)));
+        }
+        if l.split(',').count() != fields {
+            return Err((i + 1, format!("{} fields, the header has {fields}", l.split(',').count())));
+        }
+        rows.push((k, l.to_string()));
+    }
+    Ok((SummaryFile { tag, header, rows }, torn))
+}
+
+/// The text of a whole summary: the tag (of the whole plan), the header, the rows in run order.
+pub fn summary_text(tag: &SummaryTag, header: &str, rows: &mut [(usize, String)]) -> String {
+    rows.sort_by_key(|r| r.0);
+    let mut s = String::with_capacity(rows.iter().map(|r| r.1.len() + 1).sum::<usize>() + 256);
+    s.push_str(&tag.line());
+    s.push('\n');
+    s.push_str(header);
+    s.push('\n');
+    for (_, r) in rows.iter() {
+        s.push_str(r);
+        s.push('\n');
+    }
+    s
+}
+
+/// Why shard summaries cannot be merged; each names the files or runs.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MergeError {
+    /// A file that is not a batch summary.
+    #[error("{}:{line}: {message}", path.display())]
+    NotASummary {
+        /// The file.
+        path: PathBuf,
+        /// Its line.
+        line: usize,
+        /// Why.
+        message: String,
+    },
+    /// Summaries of different batches.
+    #[error("{} is a summary of another plan or setting than {} (plan sha256:{} against sha256:{}): merge only the shards of one `x2c slurm` or `--batch` plan", other.display(), first.display(), &theirs[..12], &ours[..12])]
+    OtherPlan {
+        /// The first file.
+        first: PathBuf,
+        /// Its fingerprint.
+        ours: String,
+        /// The file that differs.
+        other: PathBuf,
+        /// Its fingerprint.
+        theirs: String,
+    },
+    /// Runs in two files, or twice in one.
+    #[error("{}", duplicated_message(.0))]
+    Duplicated(Vec<(usize, String, PathBuf, PathBuf)>),
+    /// Runs in no file.
+    #[error("{}", missing_message(.0, .1))]
+    Missing(Vec<usize>, Option<usize>),
+}
+
+fn duplicated_message(d: &[(usize, String, PathBuf, PathBuf)]) -> String {
+    let mut s = format!("{} run(s) appear twice:", d.len());
+    for (k, name, a, b) in d.iter().take(10) {
+        s.push_str(&format!("\n  run {k} (`{name}`) in {} and in {}", a.display(), b.display()));
+    }
+    if d.len() > 10 {
+        s.push_str(&format!("\n  ... and {} more", d.len() - 10));
+    }
+    s
+}
+
+fn missing_message(m: &[usize], shards: &Option<usize>) -> String {
+    let shown: Vec<String> = m.iter().take(20).map(|k| k.to_string()).collect();
+    let mut s =
+        format!("{} run(s) are in no file: {}{}", m.len(), shown.join(", "), if m.len() > 20 { ", ..." } else { "" });
+    if let Some(n) = shards {
+        let mut missing_shards: Vec<usize> = m.iter().map(|k| k % n).collect();
+        missing_shards.sort_unstable();
+        missing_shards.dedup();
+        let list: Vec<String> = missing_shards.iter().map(|i| format!("{i}/{n}")).collect();
+        s.push_str(&format!(" (shard {} missing or unfinished)", list.join(", ")));
+    }
+    s
+}
+
+/// Merges shard summaries (path, text) into exactly the summary one unsharded run of their
+/// plan writes, and its statistics file's text if the plan asks for one. Refuses files of
+/// different batches, runs given twice and runs given by no file.
+pub fn merge(files: &[(PathBuf, String)]) -> Result<(String, Option<String>), MergeError> {
+    let mut parsed: Vec<(PathBuf, SummaryFile)> = Vec::new();
+    for (path, text) in files {
+        let (f, torn) = read_summary(text).map_err(|(line, message)| MergeError::NotASummary {
+            path: path.clone(),
+            line,
+            message,
+        })?;
+        if let Some(line) = torn {
+            return Err(MergeError::NotASummary {
+                path: path.clone(),
+                line,
+                message: "its last row is cut short (its writer was killed): run its shard again to finish it".into(),
+            });
+        }
+        parsed.push((path.clone(), f));
+    }
+    let Some((first_path, first)) = parsed.first() else {
+        return Err(MergeError::Missing(Vec::new(), None));
+    };
+    for (p, f) in &parsed[1..] {
+        if f.tag.fingerprint != first.tag.fingerprint || f.tag.runs != first.tag.runs || f.header != first.header {
+            return Err(MergeError::OtherPlan {
+                first: first_path.clone(),
+                ours: first.tag.fingerprint.clone(),
+                other: p.clone(),
+                theirs: f.tag.fingerprint.clone(),
+            });
+        }
+    }
+    let runs = first.tag.runs;
+    let mut owner: Vec<Option<usize>> = vec![None; runs];
+    let mut rows: Vec<(usize, String)> = Vec::with_capacity(runs);
+    let mut twice = Vec::new();
+    for (fi, (p, f)) in parsed.iter().enumerate() {
+        for (k, row) in &f.rows {
+            match owner[*k] {
+                Some(prev) => {
+                    let name = row.split(',').nth(1).unwrap_or("").to_string();
+                    twice.push((*k, name, parsed[prev].0.clone(), p.clone()));
+                }
+                None => {
+                    owner[*k] = Some(fi);
+                    rows.push((*k, row.clone()));
+                }
+            }
+        }
+    }
+    if !twice.is_empty() {
+        return Err(MergeError::Duplicated(twice));
+    }
+    let missing: Vec<usize> = owner.iter().enumerate().filter(|(_, o)| o.is_none()).map(|(k, _)| k).collect();
+    if !missing.is_empty() {
+        let n = parsed.iter().find_map(|(_, f)| f.tag.shard.map(|s| s.count));
+        return Err(MergeError::Missing(missing, n));
+    }
+    let tag = SummaryTag { shard: None, ..first.tag.clone() };
+    let stats = (!tag.outputs.is_empty()).then(|| {
+        let st = statistics_of_rows(&first.header, &rows, &tag.outputs, &tag.percentiles);
+        statistics_csv(&st, &tag.percentiles)
+    });
+    Ok((summary_text(&tag, &first.header, &mut rows), stats))
 }
 
 /// Flies one job (with its own aircraft, if dispersed), summary only.
@@ -773,7 +1170,13 @@ pub fn fly(ac: &Aircraft, j: &Job) -> RunResult {
     let run_ac = j.aircraft.as_deref().unwrap_or(ac);
     let mut s = Session::new(run_ac, j.config, j.start.clone(), Box::new(j.driver.clone())).with_gusts(&j.gusts);
     let outcome = s.run(j.duration_s, u64::MAX, &mut NoSink, &mut |_| {}).map_err(RunStop::Stopped);
-    RunResult { name: j.name.clone(), outcome, draws: j.draws.clone(), turbulent: j.config.env.turbulence.is_some() }
+    RunResult {
+        name: j.name.clone(),
+        index: j.index,
+        outcome,
+        draws: j.draws.clone(),
+        turbulent: j.config.env.turbulence.is_some(),
+    }
 }
 
 /// Why a run has no summary.
@@ -818,6 +1221,8 @@ impl std::fmt::Display for RunStop {
 pub struct RunResult {
     /// The run's name.
     pub name: String,
+    /// Its index k in the plan.
+    pub index: usize,
     /// Its summary, or why it has none.
     pub outcome: Result<RunSummary, RunStop>,
     /// Its seed and draws.
@@ -834,58 +1239,34 @@ pub fn numeric_columns() -> Vec<&'static str> {
     SUMMARY_HEADER.split(',').skip(3).collect()
 }
 
-/// The summary CSV: one row per run, in plan order. With a dispersion in the plan, or a run
-/// in turbulence (from any source), each row ends with the run's `seed` and its draws (one column per dispersed key, in the
-/// key's unit), so that any run can be flown again alone.
-pub fn summary_csv(plan: &Plan, results: &[RunResult]) -> String {
-    let extra = summary_extra_columns(plan, results);
-    let mut csv = String::from(SUMMARY_HEADER);
-    for c in &extra {
-        csv.push(',');
-        csv.push_str(c);
-    }
-    csv.push('\n');
-    for r in results {
-        match &r.outcome {
-            Ok(s) => csv.push_str(&format!(
-                "{},true,,{},{},{},{},{},{},{},{},{}",
-                r.name,
-                s.t_end_s,
-                s.final_altitude_m / units::M_PER_FT,
-                s.final_tas_mps / units::MPS_PER_KT,
-                s.min_altitude_m / units::M_PER_FT,
-                s.max_abs_alpha_rad.to_degrees(),
-                s.max_abs_beta_rad.to_degrees(),
-                s.max_abs_phi_rad.to_degrees(),
-                s.max_abs_rate_rps.to_degrees(),
-                s.max_out_of_range_s()
-            )),
-            Err(e) => csv.push_str(&format!("{},false,{},{},,,,,,,,", r.name, e.name(), e.t_s())),
+/// One run's summary row (no newline): its index, then [`SUMMARY_HEADER`]'s columns, then with
+/// `extra` the run's `seed` and its draws (one column per dispersed key, in the key's unit), so
+/// that any run can be flown again alone.
+pub fn summary_row(r: &RunResult, extra: bool) -> String {
+    let mut row = match &r.outcome {
+        Ok(s) => format!(
+            "{},{},true,,{},{},{},{},{},{},{},{},{}",
+            r.index,
+            r.name,
+            s.t_end_s,
+            s.final_altitude_m / units::M_PER_FT,
+            s.final_tas_mps / units::MPS_PER_KT,
+            s.min_altitude_m / units::M_PER_FT,
+            s.max_abs_alpha_rad.to_degrees(),
+            s.max_abs_beta_rad.to_degrees(),
+            s.max_abs_phi_rad.to_degrees(),
+            s.max_abs_rate_rps.to_degrees(),
+            s.max_out_of_range_s()
+        ),
+        Err(e) => format!("{},{},false,{},{},,,,,,,,", r.index, r.name, e.name(), e.t_s()),
+    };
+    if extra {
+        row.push_str(&format!(",{}", r.draws.seed));
+        for (_, x, _) in &r.draws.values {
+            row.push_str(&format!(",{x}"));
         }
-        if !extra.is_empty() {
-            csv.push_str(&format!(",{}", r.draws.seed));
-            for (_, x, _) in &r.draws.values {
-                csv.push_str(&format!(",{x}"));
-            }
-        }
-        csv.push('\n');
     }
-    csv
-}
-
-/// The summary's columns after [`SUMMARY_HEADER`]: `seed` and the dispersed keys, when the plan
-/// has a dispersion or a run flew in turbulence (from any source: the plan, its manoeuvre, the
-/// command line).
-pub fn summary_extra_columns(plan: &Plan, results: &[RunResult]) -> Vec<String> {
-    let turbulent = results.iter().any(|r| r.turbulent);
-    if plan.dispersion.is_none() && !turbulent {
-        return Vec::new();
-    }
-    let mut v = vec!["seed".to_string()];
-    if let Some(d) = &plan.dispersion {
-        v.extend(d.quantities.iter().map(|q| q.0.clone()));
-    }
-    v
+    row
 }
 
 /// Statistics of one output across the runs that finished.
@@ -907,22 +1288,6 @@ pub struct Statistic {
     pub percentiles: Vec<(f64, f64)>,
 }
 
-/// The value of summary column `name` of a finished run.
-fn output_value(s: &RunSummary, name: &str) -> Option<f64> {
-    Some(match name {
-        "t_end_s" => s.t_end_s,
-        "final_alt_ft" => s.final_altitude_m / units::M_PER_FT,
-        "final_tas_kts" => s.final_tas_mps / units::MPS_PER_KT,
-        "min_alt_ft" => s.min_altitude_m / units::M_PER_FT,
-        "max_abs_alpha_deg" => s.max_abs_alpha_rad.to_degrees(),
-        "max_abs_beta_deg" => s.max_abs_beta_rad.to_degrees(),
-        "max_abs_phi_deg" => s.max_abs_phi_rad.to_degrees(),
-        "max_abs_rate_dps" => s.max_abs_rate_rps.to_degrees(),
-        "out_of_range_s" => s.max_out_of_range_s(),
-        _ => return None,
-    })
-}
-
 /// The percentile `p` (0..100) of sorted values, linear between order statistics.
 pub fn percentile(sorted: &[f64], p: f64) -> f64 {
     match sorted.len() {
@@ -937,13 +1302,29 @@ pub fn percentile(sorted: &[f64], p: f64) -> f64 {
     }
 }
 
-/// Statistics of `outputs` across the runs that finished.
-pub fn statistics(results: &[RunResult], outputs: &[String], percentiles: &[f64]) -> Vec<Statistic> {
+/// Statistics of `outputs` (summary columns) across the rows (of a summary with column
+/// `header`) of the runs that finished, from the numbers as the summary writes them: a merged
+/// summary and an unsharded one give the same bytes.
+pub fn statistics_of_rows(
+    header: &str,
+    rows: &[(usize, String)],
+    outputs: &[String],
+    percentiles: &[f64],
+) -> Vec<Statistic> {
+    let cols: Vec<&str> = header.split(',').collect();
+    let ok = cols.iter().position(|c| *c == "ok");
     outputs
         .iter()
         .map(|o| {
-            let mut v: Vec<f64> =
-                results.iter().filter_map(|r| r.outcome.as_ref().ok()).filter_map(|s| output_value(s, o)).collect();
+            let at = cols.iter().position(|c| c == o);
+            let mut v: Vec<f64> = rows
+                .iter()
+                .filter_map(|(_, row)| {
+                    let f: Vec<&str> = row.split(',').collect();
+                    (ok.and_then(|i| f.get(i)) == Some(&"true")).then_some(())?;
+                    f.get(at?)?.parse::<f64>().ok()
+                })
+                .collect();
             v.sort_by(f64::total_cmp);
             let n = v.len();
             let mean = if n > 0 { v.iter().sum::<f64>() / n as f64 } else { f64::NAN };

@@ -1,6 +1,10 @@
 //! Writers of what x2c computes: the CSV time-history recorder ([`record`], a session
-//! [`crate::session::Sink`]), the events log ([`events`]) and the figures ([`plot`]).
+//! [`crate::session::Sink`], and [`record::History`], the same columns in memory), the events
+//! log ([`events`]), the figures ([`plot`]) and, with the `parquet` feature, many runs' histories
+//! as one Parquet file (`parquet`).
 
 pub mod events;
+#[cfg(feature = "parquet")]
+pub mod parquet;
 pub mod plot;
 pub mod record;

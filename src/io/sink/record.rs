@@ -265,15 +265,56 @@ pub fn columns_with(ac: &Aircraft, wind: bool) -> Vec<String> {
     v
 }
 
+/// One recorded row's values, in [`columns_with`] order: what the CSV recorder writes and the
+/// columnar histories hold.
+#[derive(Debug, Clone)]
+pub struct RowValues {
+    contacts: usize,
+    pending_event: u8,
+    power: PowerColumns,
+    wind: bool,
+}
+
+impl RowValues {
+    /// The rows of a recording of `ac`, with the moving air's columns when `wind`.
+    pub fn new(ac: &Aircraft, wind: bool) -> RowValues {
+        RowValues { contacts: ac.ground.contacts.len(), pending_event: 0, power: power_kind(ac), wind }
+    }
+
+    /// Sample `s`'s values into `out` (cleared first); the event code is that of the most
+    /// serious event since the last row.
+    pub fn values(&mut self, s: &Sample, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(row(s));
+        out.push(s.agl_m / units::M_PER_FT);
+        out.push(s.contacts.touching() as f64);
+        out.push(f64::from(self.pending_event));
+        self.pending_event = 0;
+        for c in s.contacts.states.iter().take(self.contacts) {
+            out.push(if c.touching() { 1.0 } else { 0.0 });
+            out.push(c.normal_n);
+        }
+        power_row(self.power, s, out);
+        if self.wind {
+            out.extend(wind_row(&s.gusts, &s.wind_ned_mps));
+        }
+    }
+
+    /// Notes an event for the next row: a crash over anything, else the first since the row.
+    pub fn event(&mut self, e: &Event) {
+        let code = e.code();
+        if code != 0 && (self.pending_event == 0 || code == 3) {
+            self.pending_event = code;
+        }
+    }
+}
+
 /// Writes CSV rows to any writer.
 pub struct Recorder<W: Write> {
     out: W,
     rows: u64,
-    contacts: usize,
-    pending_event: u8,
-    power: PowerColumns,
-    power_values: Vec<f64>,
-    wind: bool,
+    values: RowValues,
+    buf: Vec<f64>,
 }
 
 impl<W: Write> Recorder<W> {
@@ -285,46 +326,18 @@ impl<W: Write> Recorder<W> {
     /// [`Recorder::new`], with the moving air's columns when `wind`.
     pub fn with_wind(mut out: W, ac: &Aircraft, wind: bool) -> std::io::Result<Self> {
         writeln!(out, "{}", columns_with(ac, wind).join(","))?;
-        Ok(Recorder {
-            out,
-            rows: 0,
-            contacts: ac.ground.contacts.len(),
-            pending_event: 0,
-            power: power_kind(ac),
-            power_values: Vec::with_capacity(8),
-            wind,
-        })
+        Ok(Recorder { out, rows: 0, values: RowValues::new(ac, wind), buf: Vec::with_capacity(96) })
     }
 
     /// Writes one sample.
     pub fn write(&mut self, s: &Sample) -> std::io::Result<()> {
+        self.values.values(s, &mut self.buf);
         let mut line = String::with_capacity(800);
-        let mut push = |v: f64, first: bool| {
-            if !first {
+        for (i, v) in self.buf.iter().enumerate() {
+            if i > 0 {
                 line.push(',');
             }
             line.push_str(&format!("{v}"));
-        };
-        for (i, v) in row(s).iter().enumerate() {
-            push(*v, i == 0);
-        }
-        push(s.agl_m / units::M_PER_FT, false);
-        push(s.contacts.touching() as f64, false);
-        push(f64::from(self.pending_event), false);
-        self.pending_event = 0;
-        for c in s.contacts.states.iter().take(self.contacts) {
-            push(if c.touching() { 1.0 } else { 0.0 }, false);
-            push(c.normal_n, false);
-        }
-        self.power_values.clear();
-        power_row(self.power, s, &mut self.power_values);
-        for v in &self.power_values {
-            push(*v, false);
-        }
-        if self.wind {
-            for v in wind_row(&s.gusts, &s.wind_ned_mps) {
-                push(v, false);
-            }
         }
         line.push('\n');
         self.out.write_all(line.as_bytes())?;
@@ -350,16 +363,53 @@ impl<W: Write> Recorder<W> {
     }
 }
 
+/// A run's recording held in memory as columns (for a columnar file of many runs): the same
+/// columns and values as the CSV recorder's.
+#[derive(Debug, Clone)]
+pub struct History {
+    /// The column names, [`columns_with`].
+    pub names: Vec<String>,
+    /// One vector per column, a value per recorded row.
+    pub columns: Vec<Vec<f64>>,
+    values: RowValues,
+    buf: Vec<f64>,
+}
+
+impl History {
+    /// An empty history of `ac` (with the moving air's columns when `wind`).
+    pub fn new(ac: &Aircraft, wind: bool) -> History {
+        let names = columns_with(ac, wind);
+        let columns = vec![Vec::new(); names.len()];
+        History { names, columns, values: RowValues::new(ac, wind), buf: Vec::with_capacity(96) }
+    }
+
+    /// Recorded rows.
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, Vec::len)
+    }
+}
+
+impl Sink for History {
+    fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
+        self.values.values(s, &mut self.buf);
+        for (c, v) in self.columns.iter_mut().zip(&self.buf) {
+            c.push(*v);
+        }
+        Ok(())
+    }
+    fn event(&mut self, e: &Event) -> std::io::Result<()> {
+        self.values.event(e);
+        Ok(())
+    }
+}
+
 impl<W: Write> Sink for Recorder<W> {
     fn sample(&mut self, s: &Sample) -> std::io::Result<()> {
         self.write(s)
     }
     fn event(&mut self, e: &Event) -> std::io::Result<()> {
         // the most serious of the events since the last row (a crash over a touchdown)
-        let code = e.code();
-        if code != 0 && (self.pending_event == 0 || code == 3) {
-            self.pending_event = code;
-        }
+        self.values.event(e);
         Ok(())
     }
     fn flush(&mut self) -> std::io::Result<()> {

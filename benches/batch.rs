@@ -1,0 +1,47 @@
+//! The batch runner's throughput: RUNS (default 10,000) runs of 60 s at 100 Hz in light Dryden
+//! turbulence (each with its own seed), flown by `x2c run --batch`'s runner on every core,
+//! against the same runs flown one after another on one thread. Prints runs/s and steps/s per
+//! core for both; the goal is a batch no more than 10 % below the single run per core.
+//! `cargo bench --bench batch -- [RUNS]`.
+
+use std::time::Instant;
+use x2c::session::batch::{self, Batch, Shard};
+use x2c::sim::engine::SimConfig;
+
+fn main() {
+    let runs: usize = std::env::args().skip(1).find_map(|a| a.parse().ok()).unwrap_or(10_000);
+    let pkg = x2c::package::Package::embedded().expect("embedded aircraft");
+    let ac = pkg.aircraft().expect("valid aircraft");
+    let text = format!(
+        "[environment]\nturbulence = \"light\"\n\n[[run]]\nname = \"hold\"\nduration_s = 60\n\n[dispersion]\ncount = {runs}\nseed = 7\n"
+    );
+    let plan = batch::parse_plan(std::path::Path::new("bench-plan.toml"), &text).expect("plan");
+    let cfg = SimConfig { dt_s: 0.01, ..SimConfig::default() };
+    let runner = Batch::new(&pkg, &ac, cfg, &plan, &Default::default(), &[]).expect("batch");
+    let steps_per_run = 6000.0;
+    // one thread, one run after another (the single-run engine with turbulence on)
+    let single = runs.min(200);
+    let t0 = Instant::now();
+    for r in plan.runs.iter().take(single) {
+        let res = runner.fly_run(r);
+        assert!(res.outcome.is_ok(), "{}: {:?}", res.name, res.outcome);
+    }
+    let one = t0.elapsed().as_secs_f64();
+    let one_steps = single as f64 * steps_per_run / one;
+    // the batch on every core
+    let threads = rayon::current_num_threads();
+    let t0 = Instant::now();
+    let results = runner.run(Shard::WHOLE, &|_| false, &|_| {});
+    let all = t0.elapsed().as_secs_f64();
+    let ok = results.iter().filter(|r| r.outcome.is_ok()).count();
+    let per_core = runs as f64 * steps_per_run / all / threads as f64;
+    println!(
+        "FIGURE single run, light turbulence, 1 thread: {:.1} runs/s, {one_steps:.0} steps/s ({single} runs of 60 s at 100 Hz)",
+        single as f64 / one
+    );
+    println!(
+        "FIGURE batch, light turbulence: {runs} runs x 60 s at 100 Hz on {threads} threads in {all:.1} s ({ok} ok): {:.1} runs/s, {per_core:.0} steps/s per core",
+        runs as f64 / all
+    );
+    println!("FIGURE batch per core / single run: {:.3} (goal >= 0.9)", per_core / one_steps);
+}
