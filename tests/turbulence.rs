@@ -464,7 +464,7 @@ fn dispersions_expand_are_recorded_and_replay() {
             .arg(dir.path().join(out))
             .output()
             .unwrap();
-        // every run of the plan flies its 8 s: a crash or a divergence would exit 1
+        // a crash or a divergence is a result in the summary (checked below); the batch succeeds
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         String::from_utf8_lossy(&o.stdout).into_owned()
     };
@@ -474,7 +474,7 @@ fn dispersions_expand_are_recorded_and_replay() {
     let two = std::fs::read_to_string(dir.path().join("two.csv")).unwrap();
     assert_eq!(one, two, "the batch depends on the number of threads");
     assert!(printed.contains("Statistics"), "{printed}");
-    let mut rdr = csv::Reader::from_reader(one.as_bytes());
+    let mut rdr = csv::ReaderBuilder::new().comment(Some(b'#')).from_reader(one.as_bytes());
     let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
     for c in ["seed", "mass_kg", "cg_x_m", "cd0", "inertia_scale", "wind_east_mps", "phi_deg"] {
         assert!(header.iter().any(|h| h == c), "no column {c} in {header:?}");
@@ -482,6 +482,8 @@ fn dispersions_expand_are_recorded_and_replay() {
     let rows: Vec<csv::StringRecord> = rdr.records().map(|r| r.unwrap()).collect();
     assert_eq!(rows.len(), 24);
     let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    // every run of the plan flies its 8 s
+    assert!(rows.iter().all(|r| &r[col("ok")] == "true" && &r[col("t_end_s")] == "8"), "{one}");
     // draws differ between runs, and respect their bounds
     let masses: Vec<f64> = rows.iter().map(|r| r[col("mass_kg")].parse().unwrap()).collect();
     assert!(masses.iter().all(|m| (-0.2..=0.2).contains(m)));
@@ -489,7 +491,7 @@ fn dispersions_expand_are_recorded_and_replay() {
     let seeds: Vec<&str> = rows.iter().map(|r| r.get(col("seed")).unwrap()).collect();
     assert!(seeds.iter().collect::<std::collections::HashSet<_>>().len() == seeds.len(), "seeds repeat");
     // fly one run again alone: its record ends where its summary row says
-    let k = rows.iter().position(|r| &r[0] == "doublet#7").unwrap();
+    let k = rows.iter().position(|r| &r[1] == "doublet#7").unwrap();
     let o = x2c()
         .args(["run", "--batch"])
         .arg(&plan)
@@ -505,7 +507,7 @@ fn dispersions_expand_are_recorded_and_replay() {
     // the statistics are the rows'
     let stats = read_columns(&dir.path().join("one-stats.csv"));
     let alts: Vec<f64> =
-        rows.iter().filter(|r| &r[1] == "true").map(|r| r[col("final_alt_ft")].parse().unwrap()).collect();
+        rows.iter().filter(|r| &r[col("ok")] == "true").map(|r| r[col("final_alt_ft")].parse().unwrap()).collect();
     let mean = alts.iter().sum::<f64>() / alts.len() as f64;
     assert!((stats["mean"][0] - mean).abs() < 1e-9 * mean.abs().max(1.0), "{} vs {mean}", stats["mean"][0]);
     assert_eq!(stats["n"][0] as usize, alts.len());
@@ -781,7 +783,8 @@ fn dispersion_errors_and_runs_that_cannot_start() {
     .unwrap();
     let out = d.join("heavy.csv");
     let o = x2c().args(["run", "--batch"]).arg(&plan).arg("--out").arg(&out).output().unwrap();
-    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    // runs that cannot start are results: the batch itself succeeds
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let so = String::from_utf8_lossy(&o.stdout);
     assert!(so.contains("could not start") && so.contains("not physical"), "{so}");
     let s = std::fs::read_to_string(&out).unwrap();
