@@ -60,7 +60,8 @@ fn a_job_array_on_a_real_slurm_merges_into_the_local_summary() {
         return;
     }
     let t: Vec<PathBuf> = tools.into_iter().flatten().collect();
-    let (slurmctld, slurmd, munged, mungekey, sbatch, sinfo) = (&t[0], &t[1], &t[2], &t[3], &t[4], &t[5]);
+    // sbatch (t[4]) is found on the PATH by submit.sh itself
+    let (slurmctld, slurmd, munged, mungekey, sinfo) = (&t[0], &t[1], &t[2], &t[3], &t[5]);
     // the cluster's files, in a directory every daemon may read
     let dir = tempfile::Builder::new().prefix("x2c-slurm-").tempdir_in("/tmp").unwrap();
     let d = dir.path();
@@ -122,7 +123,6 @@ fn a_job_array_on_a_real_slurm_merges_into_the_local_summary() {
         let o = Command::new(sinfo).args(["-h", "-o", "%T"]).env("SLURM_CONF", &conf_path).output().unwrap();
         String::from_utf8_lossy(&o.stdout).trim() == "idle"
     });
-    let _ = sbatch;
 
     // the job array of 4 shards, and the merge, through the generated scripts
     let out = d.join("mc");
