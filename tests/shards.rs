@@ -170,20 +170,29 @@ fn a_shard_resumes_from_its_journal_with_the_same_bytes() {
 }
 
 #[test]
-fn a_run_that_cannot_fly_is_a_result_and_the_shard_succeeds() {
+fn runs_that_crash_or_cannot_start_are_results_and_their_shards_succeed() {
     let tmp = tempfile::tempdir().unwrap();
     let p = tmp.path().join("plan.toml");
-    // 10 kt is far below the stall: no trim, so the run cannot start
+    // 10 kt is far below the stall: no trim, so that run cannot start; the stall manoeuvre
+    // trimmed 40 ft up departs and hits the ground
     std::fs::write(
         &p,
-        "[[run]]\nname = \"ok\"\nduration_s = 2\n\n[[run]]\nname = \"too-slow\"\nduration_s = 2\ntas_kts = 10\n",
+        "[[run]]\nname = \"ok\"\nduration_s = 2\n\n[[run]]\nname = \"too-slow\"\nduration_s = 2\ntas_kts = 10\n\n[[run]]\nname = \"low-stall\"\nmaneuver = \"stall\"\nalt_ft = 40\n",
     )
     .unwrap();
-    let out = tmp.path().join("s.csv");
-    let said = x2c_ok(&["run", "--batch", p.to_str().unwrap(), "--shard", "0/1", "--out", out.to_str().unwrap()]);
-    assert!(said.contains("2 runs, 1 stopped"), "{said}");
-    let t = std::fs::read_to_string(&out).unwrap();
-    assert!(t.lines().nth(3).unwrap().starts_with("1,too-slow,false,no-start,"), "{t}");
+    let (s0, s1) = (tmp.path().join("s0.csv"), tmp.path().join("s1.csv"));
+    let said = x2c_ok(&["run", "--batch", p.to_str().unwrap(), "--shard", "0/2", "--out", s0.to_str().unwrap()]);
+    assert!(said.contains("2 runs of shard 0/2, 1 stopped"), "{said}");
+    let said = x2c_ok(&["run", "--batch", p.to_str().unwrap(), "--shard", "1/2", "--out", s1.to_str().unwrap()]);
+    assert!(said.contains("1 run of shard 1/2, 1 stopped"), "{said}");
+    let merged = tmp.path().join("m.csv");
+    let o = merge(&[s0, s1], &merged);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t = std::fs::read_to_string(&merged).unwrap();
+    let rows: Vec<&str> = t.lines().skip(2).collect();
+    assert!(rows[0].starts_with("0,ok,true,,2,"), "{t}");
+    assert!(rows[1].starts_with("1,too-slow,false,no-start,0,"), "{t}");
+    assert!(rows[2].starts_with("2,low-stall,false,crash,"), "{t}");
 }
 
 #[cfg(not(feature = "parquet"))]

@@ -380,8 +380,9 @@ fn run_batch(
     }
     let of = if shard.count > 1 { format!(" of shard {shard}") } else { String::new() };
     println!(
-        "{} runs{of}, {stopped} stopped (diverged, crashed or could not start); summary in {}",
+        "{} run{}{of}, {stopped} stopped (diverged, crashed or could not start); summary in {}",
         rows.len(),
+        if rows.len() == 1 { "" } else { "s" },
         out.display()
     );
     if let (Some(d), Some(stats_path)) = (&plan.dispersion, &stats_out) {
