@@ -357,7 +357,11 @@ fn run_batch(
     };
     let results: Vec<RunResult> = match &a.histories {
         None => runner.run(shard, &|k| finished.contains(&k), &append),
-        Some(path) => histories(&runner, &plan, shard, &finished, path, &append)?,
+        #[cfg(feature = "parquet")]
+        Some(path) => histories(&runner, shard, &finished, path, &append)?,
+        // refused above, before anything was written
+        #[cfg(not(feature = "parquet"))]
+        Some(_) => bail!("--histories needs the parquet feature"),
     };
     progress.finish_and_clear();
     if let Some(e) = sink.into_inner().ok().and_then(|g| g.1) {
@@ -394,13 +398,11 @@ fn run_batch(
     Ok(0)
 }
 
-/// The shard's runs not yet `finished`, flown in chunks (in parallel within one) with their
-/// time histories, written in run order to the Parquet file `path` (atomically); `append` gets
-/// each result in run order.
+/// The shard's runs not yet `finished` with their time histories, written in run order to the
+/// Parquet file `path` (atomically); `append` gets each result.
 #[cfg(feature = "parquet")]
 fn histories(
     runner: &batch::Batch<'_>,
-    plan: &batch::Plan,
     shard: batch::Shard,
     finished: &std::collections::HashSet<usize>,
     path: &Path,
@@ -409,52 +411,15 @@ fn histories(
     use x2c::io::sink::parquet::HistoriesWriter;
     let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let tmp = tempfile::NamedTempFile::new_in(dir).with_context(|| format!("cannot write in {}", dir.display()))?;
-    let file = std::io::BufWriter::new(tmp.reopen()?);
-    let todo: Vec<&batch::PlanRun> =
-        plan.runs.iter().filter(|r| shard.holds(r.index) && !finished.contains(&r.index)).collect();
-    let mut writer = None;
-    let mut file = Some(file);
-    let mut results = Vec::with_capacity(todo.len());
-    for chunk in todo.chunks(8 * rayon::current_num_threads()) {
-        for (r, h) in runner.fly_recorded(chunk) {
-            if writer.is_none() && h.rows() > 0 {
-                let out = file.take().context("the histories file")?;
-                writer = Some(HistoriesWriter::new(out, &h.names)?);
-            }
-            if let Some(w) = writer.as_mut() {
-                w.write(r.index, &r.name, &h)?;
-            }
-            append(&r);
-            results.push(r);
-        }
-    }
-    match writer {
-        Some(w) => {
-            use std::io::Write;
-            w.finish()?.flush()?;
-        }
-        // no run flew: an empty file of the record's columns
-        None => {
-            let h = x2c::io::sink::record::History::new(runner.aircraft(), true);
-            let out = file.take().context("the histories file")?;
-            HistoriesWriter::new(out, &h.names)?.finish()?;
-        }
-    }
+    let mut writer = HistoriesWriter::new(std::io::BufWriter::new(tmp.reopen()?), &runner.history_columns())?;
+    let results = runner.run_recorded(shard, &|k| finished.contains(&k), &mut |r, h| {
+        append(r);
+        writer.write(r.index, &r.name, h)
+    })?;
+    std::io::Write::flush(&mut writer.finish()?)?;
     tmp.persist(path).with_context(|| format!("cannot write {}", path.display()))?;
     println!("Wrote the time histories to {}", path.display());
     Ok(results)
-}
-
-#[cfg(not(feature = "parquet"))]
-fn histories(
-    _: &batch::Batch<'_>,
-    _: &batch::Plan,
-    _: batch::Shard,
-    _: &std::collections::HashSet<usize>,
-    _: &Path,
-    _: &dyn Fn(&RunResult),
-) -> Result<Vec<RunResult>> {
-    bail!("--histories needs the parquet feature")
 }
 
 /// The statistics as a table on the terminal.

@@ -642,6 +642,8 @@ pub struct Batch<'a> {
     /// The manoeuvres by name (`None`: hold trim), loaded.
     maneuvers: Vec<(Option<String>, ManeuverFile)>,
     master: u64,
+    /// The summary's columns after [`SUMMARY_HEADER`] ([`Batch::extra_columns`]).
+    extra: Vec<String>,
 }
 
 impl<'a> Batch<'a> {
@@ -684,7 +686,25 @@ impl<'a> Batch<'a> {
             }
             maneuvers.push((r.maneuver.clone(), m));
         }
-        Ok(Batch { ac, cfg, plan, cli_air: *cli_air, cli_gusts: cli_gusts.to_vec(), maneuvers, master })
+        let mut b = Batch {
+            ac,
+            cfg,
+            plan,
+            cli_air: *cli_air,
+            cli_gusts: cli_gusts.to_vec(),
+            maneuvers,
+            master,
+            extra: Vec::new(),
+        };
+        // decided once, from the whole plan: every shard's summary has the same columns
+        let turbulent = plan.runs.iter().any(|r| b.turbulent(r));
+        if plan.dispersion.is_some() || turbulent {
+            b.extra.push("seed".to_string());
+            if let Some(d) = &plan.dispersion {
+                b.extra.extend(d.quantities.iter().map(|q| q.0.clone()));
+            }
+        }
+        Ok(b)
     }
 
     /// Run `r`'s job: its draws, its aircraft, its air (the manoeuvre's `[environment]`, the
@@ -754,13 +774,9 @@ impl<'a> Batch<'a> {
     pub fn fly_run(&self, r: &PlanRun) -> RunResult {
         match self.job(r) {
             Ok(j) => fly(self.ac, &j),
-            Err((why, draws)) => RunResult {
-                name: r.name.clone(),
-                index: r.index,
-                outcome: Err(RunStop::NoStart(why)),
-                draws,
-                turbulent: self.turbulent(r),
-            },
+            Err((why, draws)) => {
+                RunResult { name: r.name.clone(), index: r.index, outcome: Err(RunStop::NoStart(why)), draws }
+            }
         }
     }
 
@@ -769,24 +785,42 @@ impl<'a> Batch<'a> {
         self.ac
     }
 
-    /// Flies `runs` (in parallel) with their time histories (every column of the CSV record and
-    /// the moving air's, so that all runs have the same columns), in the order given. A run that
-    /// cannot start has an empty history.
-    pub fn fly_recorded(&self, runs: &[&PlanRun]) -> Vec<(RunResult, crate::io::sink::record::History)> {
-        runs.par_iter()
-            .map(|r| match self.job(r) {
-                Ok(j) => {
-                    let run_ac = j.aircraft.as_deref().unwrap_or(self.ac);
-                    let mut h = crate::io::sink::record::History::new(run_ac, true);
-                    let mut s = Session::new(run_ac, j.config, j.start.clone(), Box::new(j.driver.clone()))
-                        .with_gusts(&j.gusts);
-                    let outcome = s.run(j.duration_s, 1, &mut h, &mut |_| {}).map_err(RunStop::Stopped);
-                    let turbulent = j.config.env.turbulence.is_some();
-                    (RunResult { name: j.name, index: j.index, outcome, draws: j.draws, turbulent }, h)
-                }
-                Err(_) => (self.fly_run(r), crate::io::sink::record::History::new(self.ac, true)),
-            })
-            .collect()
+    /// The columns every run's history has: the CSV record's and the moving air's.
+    pub fn history_columns(&self) -> Vec<String> {
+        crate::io::sink::record::columns_with(self.ac, true)
+    }
+
+    /// Flies the runs of `shard` that `skip` does not name with their time histories (the
+    /// columns of [`Batch::history_columns`]; a run that cannot start has none), in chunks of a
+    /// few per thread, in parallel within a chunk; `each` gets every result and history in run
+    /// order, so that a columnar file of them is the same bytes on any number of threads, and
+    /// memory holds one chunk's histories.
+    pub fn run_recorded<E>(
+        &self,
+        shard: Shard,
+        skip: &(dyn Fn(usize) -> bool + Sync),
+        each: &mut dyn FnMut(&RunResult, &crate::io::sink::record::History) -> Result<(), E>,
+    ) -> Result<Vec<RunResult>, E> {
+        use crate::io::sink::record::History;
+        let todo: Vec<&PlanRun> = self.plan.runs.iter().filter(|r| shard.holds(r.index) && !skip(r.index)).collect();
+        let mut results = Vec::with_capacity(todo.len());
+        for chunk in todo.chunks(8 * rayon::current_num_threads()) {
+            let flown: Vec<(RunResult, History)> = chunk
+                .par_iter()
+                .map(|r| match self.job(r) {
+                    Ok(j) => {
+                        let mut h = History::new(j.aircraft.as_deref().unwrap_or(self.ac), true);
+                        (fly_into(self.ac, &j, &mut h, 1), h)
+                    }
+                    Err(_) => (self.fly_run(r), History::new(self.ac, true)),
+                })
+                .collect();
+            for (r, h) in flown {
+                each(&r, &h)?;
+                results.push(r);
+            }
+        }
+        Ok(results)
     }
 
     /// Flies the runs of `shard` that `skip` does not name (by index), in parallel; `done` is
@@ -814,31 +848,23 @@ impl<'a> Batch<'a> {
     /// plan has a dispersion or any of its runs flies in turbulence (from any source: the plan,
     /// its manoeuvre, the command line). Decided from the whole plan, so that every shard's
     /// summary has the same columns.
-    pub fn extra_columns(&self) -> Vec<String> {
-        let turbulent = self.plan.runs.iter().any(|r| self.turbulent(r));
-        if self.plan.dispersion.is_none() && !turbulent {
-            return Vec::new();
-        }
-        let mut v = vec!["seed".to_string()];
-        if let Some(d) = &self.plan.dispersion {
-            v.extend(d.quantities.iter().map(|q| q.0.clone()));
-        }
-        v
+    pub fn extra_columns(&self) -> &[String] {
+        &self.extra
     }
 
     /// The summary's column header line (no newline).
     pub fn header(&self) -> String {
         let mut h = format!("run,{SUMMARY_HEADER}");
-        for c in self.extra_columns() {
+        for c in &self.extra {
             h.push(',');
-            h.push_str(&c);
+            h.push_str(c);
         }
         h
     }
 
     /// One result's summary row (no newline), with the extra columns if the plan has them.
     pub fn row(&self, r: &RunResult) -> String {
-        summary_row(r, !self.extra_columns().is_empty())
+        summary_row(r, !self.extra.is_empty())
     }
 
     /// What a summary of `shard` is of: the batch's fingerprint, its run count, the statistics
@@ -1167,16 +1193,15 @@ pub fn merge(files: &[(PathBuf, String)]) -> Result<(String, Option<String>), Me
 
 /// Flies one job (with its own aircraft, if dispersed), summary only.
 pub fn fly(ac: &Aircraft, j: &Job) -> RunResult {
+    fly_into(ac, j, &mut NoSink, u64::MAX)
+}
+
+/// Flies one job, recording every `every`-th step into `sink`.
+pub fn fly_into(ac: &Aircraft, j: &Job, sink: &mut dyn super::Sink, every: u64) -> RunResult {
     let run_ac = j.aircraft.as_deref().unwrap_or(ac);
     let mut s = Session::new(run_ac, j.config, j.start.clone(), Box::new(j.driver.clone())).with_gusts(&j.gusts);
-    let outcome = s.run(j.duration_s, u64::MAX, &mut NoSink, &mut |_| {}).map_err(RunStop::Stopped);
-    RunResult {
-        name: j.name.clone(),
-        index: j.index,
-        outcome,
-        draws: j.draws.clone(),
-        turbulent: j.config.env.turbulence.is_some(),
-    }
+    let outcome = s.run(j.duration_s, every, sink, &mut |_| {}).map_err(RunStop::Stopped);
+    RunResult { name: j.name.clone(), index: j.index, outcome, draws: j.draws.clone() }
 }
 
 /// Why a run has no summary.
@@ -1227,8 +1252,6 @@ pub struct RunResult {
     pub outcome: Result<RunSummary, RunStop>,
     /// Its seed and draws.
     pub draws: Draws,
-    /// It flew in turbulence (its seed mattered).
-    pub turbulent: bool,
 }
 
 /// The summary CSV's header without a dispersion (and its first columns with one).
