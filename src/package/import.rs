@@ -2,7 +2,8 @@
 //! written, and the package read back and checked. What `x2c import` does; `x2c new --tornado`
 //! builds on it.
 
-use super::draft::{DraftOptions, airframe_files, from_draft};
+use super::derive::{DeriveError, DeriveOptions, Design, Drive, PROPELLER_TABLE, derive};
+use super::draft::{DraftOptions, PackageFiles, airframe_files, from_draft};
 use super::write::{Target, write_package};
 use super::{AIRCRAFT_TOML, Diagnostic, Package, PackageError, validate};
 use crate::io::write::WriteError;
@@ -82,6 +83,9 @@ pub enum ImportError {
     /// The package could not be written.
     #[error(transparent)]
     Write(#[from] WriteError),
+    /// The airframe cannot be derived from the set.
+    #[error(transparent)]
+    Derive(#[from] DeriveError),
 }
 
 /// The package directory an import of job `jid` writes.
@@ -146,4 +150,77 @@ pub fn import(
         package,
         diagnostics,
     })
+}
+
+/// What `x2c new NAME --tornado DIR` made: the package and the design it derived.
+#[derive(Debug)]
+pub struct Created {
+    /// The import of the set into it.
+    pub imported: Imported,
+    /// What was derived, with the figures of its rules.
+    pub design: Design,
+}
+
+/// The manoeuvres and plans a new package gets, from the embedded package.
+pub const SHIPPED: [&str; 9] = [
+    "maneuvers/elevator-doublet.toml",
+    "maneuvers/lateral-doublets.toml",
+    "maneuvers/uncommanded.toml",
+    "maneuvers/stall.toml",
+    "maneuvers/takeoff.toml",
+    "maneuvers/landing.toml",
+    "maneuvers/circuit.toml",
+    "maneuvers/gust.toml",
+    "plans/monte-carlo.toml",
+];
+
+/// Makes the package `name` at `opts.out` from the Tornado set `discovery`: the import, and
+/// an airframe derived from its geometry and `derive_opts` (see [`super::derive`]), with a
+/// `geometry.toml`, the propeller's table and the shipped manoeuvres. Nothing is written when
+/// the set cannot give a design; a directory that exists is replaced only with `opts.force`.
+pub fn create(
+    discovery: &tornado::Discovery,
+    name: &str,
+    opts: &ImportOptions,
+    derive_opts: &DeriveOptions,
+    progress: impl FnMut(&Path),
+) -> Result<Created, ImportError> {
+    let out = target(name, opts);
+    if out.exists() && !opts.force {
+        return Err(ImportError::Refused(format!("{} exists; pass --force to replace it", out.display())));
+    }
+    let draft = tornado::import(discovery, &mat5::Limits::default(), progress)?;
+    let table = super::embedded_file(PROPELLER_TABLE).unwrap_or_default();
+    let design = derive(name, &draft, derive_opts, table)?;
+    let airframe = design.aircraft_toml();
+    let base = out.join(AIRCRAFT_TOML);
+    let draft_opts = DraftOptions {
+        cd0: opts.cd0,
+        use_columns: opts.use_columns.clone(),
+        tool: format!("x2c {}", env!("CARGO_PKG_VERSION")),
+    };
+    let mut files: PackageFiles = from_draft(&draft, Some((base.as_path(), airframe.as_str())), &draft_opts)?;
+    files.files.push((PathBuf::from("geometry.toml"), design.geometry_toml.clone()));
+    if derive_opts.drive != Drive::Thrust {
+        files.files.push((PathBuf::from("propeller.csv"), table.to_string()));
+    }
+    for rel in SHIPPED {
+        if let Some(text) = super::embedded_file(rel) {
+            files.files.push((PathBuf::from(rel), text.to_string()));
+        }
+    }
+    write_package(&out, &files, opts.force)?;
+    let package = Package::load(&out)?;
+    let diagnostics = validate(&package);
+    let imported = Imported {
+        out,
+        warnings: draft.warnings,
+        airframe: Airframe::Given(base),
+        has_cd0: true,
+        moment_reference_m: draft.moment_reference_m,
+        written: files.files.into_iter().map(|(rel, _)| rel).collect(),
+        package,
+        diagnostics,
+    };
+    Ok(Created { imported, design })
 }

@@ -6,6 +6,7 @@
 //! `x2c check`. [`draft`] turns an importer draft into a package, and [`mod@write`] writes one
 //! atomically, never replacing an existing package without `force`.
 
+pub mod derive;
 pub mod draft;
 pub mod edit;
 mod findings;

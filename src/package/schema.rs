@@ -788,6 +788,8 @@ pub const PLAUSIBLE: &[Plausible] = &[
     p("_deg_per_dps", "gain", 1e3),
     p("_deg_per_deg", "gain", 1e3),
     p("_rpm_per_v", "motor constant", 1e5),
+    // a piston map's speeds (`rpm`): model engines run past 10,000 rpm
+    p("rpm", "shaft speed", 1e5),
     p("_g_per_kwh", "fuel consumption", 1e4),
     p("_lb_per_hp_h", "fuel consumption", 16.0),
     p("_per_rad", "derivative", 1e4),
@@ -829,5 +831,5 @@ pub fn plausible(key: &str) -> (&'static str, f64, &'static str) {
     PLAUSIBLE
         .iter()
         .find(|p| key.ends_with(p.suffix))
-        .map_or(("number", PLAUSIBLE_PLAIN, ""), |p| (p.quantity, p.max, &p.suffix[1..]))
+        .map_or(("number", PLAUSIBLE_PLAIN, ""), |p| (p.quantity, p.max, p.suffix.trim_start_matches('_')))
 }

@@ -20,6 +20,7 @@ mod import;
 mod jsbsim;
 mod mat5_read;
 mod modes;
+mod new_design;
 mod newcomer;
 mod newuser;
 #[cfg(feature = "parquet")]

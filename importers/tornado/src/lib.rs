@@ -106,6 +106,29 @@ pub struct Surface {
     pub partitions: Vec<Partition>,
 }
 
+impl Surface {
+    /// The leading and trailing edges of its chord at the root and at each partition's tip, in
+    /// body axes from the moment reference point \[m\], untwisted: the right half of a mirrored
+    /// surface, or the whole of one that is not. A partition's tip leading edge lies `span
+    /// cos(dihedral)` outboard and `span sin(dihedral)` up of its root's, its quarter chord swept
+    /// aft by the sweep; the next partition starts there.
+    pub fn chord_stations_m(&self) -> Vec<[[f64; 3]; 2]> {
+        // Tornado's axes about the apex (x aft, y starboard, z up), then body axes
+        let body = |t: [f64; 3]| [self.apex_m[0] - t[0], self.apex_m[1] + t[1], self.apex_m[2] - t[2]];
+        let (mut le, mut c) = ([0.0_f64; 3], self.root_chord_m);
+        let mut out = vec![[body(le), body([c, 0.0, 0.0])]];
+        for p in &self.partitions {
+            let ct = c * p.taper;
+            let (sg, cg) = p.dihedral_rad.sin_cos();
+            let dx = 0.25 * c + p.span_m * p.sweep_rad.tan() - 0.25 * ct;
+            le = [le[0] + dx, le[1] + p.span_m * cg, le[2] + p.span_m * sg];
+            c = ct;
+            out.push([body(le), body([le[0] + c, le[1], le[2]])]);
+        }
+        out
+    }
+}
+
 /// Everything the importer learned, in body axes and SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Draft {
