@@ -8,8 +8,7 @@ use x2c::package::derive::{
 use x2c::package::import::{Created, ImportOptions, create};
 use x2c::units::{KG_PER_LB, MPS_PER_KT};
 
-/// Start a new aircraft package: from a Tornado set (the airframe derived from it), or from
-/// commented templates.
+/// Start a new aircraft package, derived from a Tornado set or from templates.
 ///
 /// With --tornado DIR and the mass (--mass-kg or --weight-lbf), writes aircraft/NAME in one
 /// step: Tornado's tables (as x2c import), and an airframe derived from Tornado's geometry and

@@ -179,6 +179,7 @@ fn run_one(pkg: &Package, ac: &Aircraft, o: &Overrides, a: &RunArgs) -> Result<u
     let p = prepare(ac, &FlightSpec { maneuver: Some((name, &m)), ..FlightSpec::default() }, o)?;
     let duration = p.duration_s.unwrap_or(DEFAULT_DURATION_S);
     say!("Running {} on {} for {duration} s (dt {:.5} s): {}", p.name, ac.name, p.config.dt_s, m.description);
+    p.resolved.iter().for_each(|n| say!("  {n}"));
     let moving = p.moving_air();
     if moving {
         let n = p.gust_count();
@@ -211,6 +212,7 @@ fn run_one(pkg: &Package, ac: &Aircraft, o: &Overrides, a: &RunArgs) -> Result<u
         s
     };
     progress.finish_and_clear();
+    p.never_fired(&session).iter().for_each(|w| say!("  warning: {w}"));
     if let Some(p) = &a.events {
         super::write_output(p, log.finish()?, a.force)?;
     }

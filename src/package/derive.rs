@@ -7,6 +7,7 @@
 
 use crate::atmos::{AltitudeKind, us76};
 use crate::drag::{build_up, geometry};
+use crate::fmath;
 use crate::sim::models::powerplant::CellCurve;
 use crate::sim::models::stall::{stall_speed_mps, wing_cl_max};
 use crate::units::{G0_MPS2, M_PER_FT, M2_PER_FT2, MPS_PER_KT, N_PER_LBF};
@@ -560,14 +561,16 @@ pub fn derive(
     // the fuselage: from the nose to the tail (tractor), or a pod to the propeller and booms
     let root_chord = wing_root[0][0] - wing_root[1][0];
     let fus_d = (0.08 * (wing_root[0][0] - tail_end[0] + root_chord)).max(0.04);
-    let axis_z = wing_root[0][2] + 0.5 * fus_d;
+    // the fuselage's axis, and the thrust line, at the c.g.'s height: the thrust then makes no
+    // pitching moment (the wing stays where Tornado put it)
+    let axis_z = 0.0;
     // the nose: a root chord ahead of the wing's leading edge, or further to carry the nose
     // wheel (found with the gear below)
     let hub_gap = 0.05 * diameter;
 
     // the gear: solve the c.g. height from each rule, then place the wheels
     let rotate_deg = (liftoff_alpha.to_degrees() + rules::TAIL_DOWN_MARGIN_DEG).max(rules::TAIL_DOWN_MIN_DEG);
-    let tan_td = rotate_deg.to_radians().tan();
+    let tan_td = fmath::tan(rotate_deg.to_radians());
     let mut tail_pts: Vec<[f64; 3]> =
         aft.iter().map(|t| t.root()[1]).chain(std::iter::once([tail_end[0], 0.0, axis_z])).collect();
     // the structural tail point: the aft-most station at the lowest of them
@@ -585,28 +588,34 @@ pub fn derive(
     let prop_need = if has_prop { prop_hub_z + 0.5 * diameter + clearance(opts.gear) } else { f64::MIN };
     let sink = {
         let ws_lbf_ft2 = loading / N_PER_LBF * M2_PER_FT2;
-        (rules::SINK_COEFFICIENT * ws_lbf_ft2.powf(0.25) * M_PER_FT).max(0.5)
+        (rules::SINK_COEFFICIENT * fmath::powf(ws_lbf_ft2, 0.25) * M_PER_FT).max(0.5)
     };
     let n = rules::GEAR_LOAD_FACTOR;
     let deflection = sink * sink / (2.0 * G0_MPS2 * rules::SPRING_EFFICIENCY * n * n);
     let (h, main_x, third_x, cg_angle, tail_down) = match opts.gear {
         GearLayout::Tricycle => {
-            let tb = rules::TIP_BACK_MIN_DEG.max(rotate_deg + 1.0).to_radians().tan();
+            let tb = fmath::tan(rules::TIP_BACK_MIN_DEG.max(rotate_deg + 1.0).to_radians());
             // tail strike: (h - z) / (x_m - x) >= tan_td with x_m = -h tb, for each point
-            let strike =
-                tail_pts.iter().map(|p| (p[2] + tan_td * p[0].abs()) / (1.0 + tan_td * tb)).fold(f64::MIN, f64::max);
+            // a pusher's disc behind the mains comes down as the nose rotates up: it clears too
+            let disc = (has_prop && opts.propeller == PropellerSide::Pusher)
+                .then(|| [wing_te_x - 0.02 - hub_gap, 0.0, axis_z + 0.5 * diameter + clearance(opts.gear)]);
+            let strike = tail_pts
+                .iter()
+                .chain(disc.iter())
+                .map(|p| (p[2] + tan_td * p[0].abs()) / (1.0 + tan_td * tb))
+                .fold(f64::MIN, f64::max);
             let h = strike.max(prop_need).max(body_bottom);
             let main_x = -h * tb;
             let a_m = -main_x;
             let a_n = a_m * (1.0 - rules::NOSE_LOAD_SHARE) / rules::NOSE_LOAD_SHARE;
-            (h, main_x, a_n, tb.atan().to_degrees(), rotate_deg)
+            (h, main_x, a_n, fmath::atan(tb).to_degrees(), rotate_deg)
         }
         GearLayout::Taildragger => {
             let td = rules::THREE_POINT_DEG.max(rotate_deg).to_radians();
-            let lean = (rules::CG_BEHIND_MAIN_DEG - td.to_degrees()).max(2.0).to_radians().tan();
+            let lean = fmath::tan((rules::CG_BEHIND_MAIN_DEG - td.to_degrees()).max(2.0).to_radians());
             // the tail wheel under the tail's end: (h - z_t) / (x_m - x_t) = tan(td), x_m = h lean
             let z_t = tail_pts.iter().map(|p| p[2]).fold(f64::MIN, f64::max);
-            let three_point = (z_t + td.tan() * tail_end[0].abs()) / (1.0 - td.tan() * lean);
+            let three_point = (z_t + fmath::tan(td) * tail_end[0].abs()) / (1.0 - fmath::tan(td) * lean);
             let h = three_point.max(prop_need).max(body_bottom);
             (h, h * lean, tail_end[0], rules::CG_BEHIND_MAIN_DEG, td.to_degrees())
         }
@@ -619,18 +628,18 @@ pub fn derive(
     // the third wheel where the rule puts it (the tail wheel at the tail's end)
     let (third_x, third_z) = match opts.gear {
         GearLayout::Tricycle => (third_x, h),
-        GearLayout::Taildragger => (third_x, h - tail_down.to_radians().tan() * (main_x - third_x)),
+        GearLayout::Taildragger => (third_x, h - fmath::tan(tail_down.to_radians()) * (main_x - third_x)),
     };
     let a_main = main_x.abs();
     let a_third = third_x.abs();
     let share = a_main / (a_main + a_third);
     // the track for the turnover angle: the c.g.'s distance d to the line third wheel - main
-    let d = h / rules::TURNOVER_DEG.to_radians().tan();
+    let d = h / fmath::tan(rules::TURNOVER_DEG.to_radians());
     let lw = a_main + a_third;
     let half_track = if a_third > d { d * lw / (a_third * a_third - d * d).sqrt() } else { 0.5 * b_ref };
     let half_track = half_track.min(0.45 * b_ref);
     let dist = a_third * half_track / (lw * lw + half_track * half_track).sqrt();
-    let turnover = (h / dist).atan().to_degrees();
+    let turnover = fmath::atan(h / dist).to_degrees();
 
     let wheel = |name: &'static str, x: f64, y: f64, z: f64, load: f64, steers: bool, brake: Option<&'static str>| {
         let k = load / deflection;
@@ -768,9 +777,11 @@ pub fn derive(
         let n_rps = (static_thrust / (ct0 * rho * diameter.powi(4))).sqrt();
         let power = cp0 * rho * n_rps.powi(3) * diameter.powi(5);
         let tail_le = htail.map_or(tail_end[0], |t| t.root()[0][0]);
-        let elevator_fraction = htail.map_or(0.0, |t| (diameter / t.span_m).min(1.0));
+        // the slipstream far behind the disc has contracted to D / sqrt(2) (momentum theory)
+        let stream = diameter / std::f64::consts::SQRT_2;
+        let elevator_fraction = htail.map_or(0.0, |t| (stream / t.span_m).min(1.0));
         let rudder_fraction = match (opts.propeller, fin) {
-            (PropellerSide::Tractor, Some(f)) => (0.5 * diameter / f.span_m).min(1.0),
+            (PropellerSide::Tractor, Some(f)) => (0.5 * stream / f.span_m).min(1.0),
             _ => 0.0,
         };
         Prop {
@@ -886,7 +897,7 @@ fn sig(x: f64) -> f64 {
     if x == 0.0 || !x.is_finite() {
         return 0.0;
     }
-    let e = x.abs().log10().floor() as i32;
+    let e = (fmath::ln(x.abs()) / std::f64::consts::LN_10).floor() as i32;
     let k = 10f64.powi(4 - e);
     (x * k).round() / k
 }
@@ -1136,12 +1147,12 @@ impl Design {
             );
             let _ = writeln!(
                 s,
-                "elevator_fraction = {}  # derived: the disc's diameter over the tail's span",
+                "elevator_fraction = {}  # derived: the contracted slipstream's diameter, D / sqrt(2), over the tail's span",
                 sig(p.elevator_fraction)
             );
             let _ = writeln!(
                 s,
-                "rudder_fraction = {}  # derived: the disc's radius over the fin's height (0 behind a pusher)",
+                "rudder_fraction = {}  # derived: the contracted slipstream's radius over the fin's height (0 behind a pusher)",
                 sig(p.rudder_fraction)
             );
         };

@@ -161,18 +161,19 @@ pub struct Created {
     pub design: Design,
 }
 
-/// The manoeuvres and plans a new package gets, from the embedded package.
-pub const SHIPPED: [&str; 9] = [
-    "maneuvers/elevator-doublet.toml",
-    "maneuvers/lateral-doublets.toml",
-    "maneuvers/uncommanded.toml",
-    "maneuvers/stall.toml",
-    "maneuvers/takeoff.toml",
-    "maneuvers/landing.toml",
-    "maneuvers/circuit.toml",
-    "maneuvers/gust.toml",
-    "plans/monte-carlo.toml",
+/// The manoeuvres a derived package gets, stated relative to the design
+/// (docs/package.md, "Relative to the design"): (file, text).
+pub const RELATIVE_MANEUVERS: [(&str, &str); 6] = [
+    ("maneuvers/takeoff.toml", include_str!("templates/maneuvers/takeoff.toml")),
+    ("maneuvers/landing.toml", include_str!("templates/maneuvers/landing.toml")),
+    ("maneuvers/stall.toml", include_str!("templates/maneuvers/stall.toml")),
+    ("maneuvers/circuit.toml", include_str!("templates/maneuvers/circuit.toml")),
+    ("maneuvers/pitch-doublet.toml", include_str!("templates/maneuvers/pitch-doublet.toml")),
+    ("maneuvers/roll-doublet.toml", include_str!("templates/maneuvers/roll-doublet.toml")),
 ];
+
+/// The files of the embedded package a derived package gets as they are.
+pub const SHIPPED: [&str; 2] = ["maneuvers/uncommanded.toml", "maneuvers/gust.toml"];
 
 /// Makes the package `name` at `opts.out` from the Tornado set `discovery`: the import, and
 /// an airframe derived from its geometry and `derive_opts` (see [`super::derive`]), with a
@@ -203,6 +204,9 @@ pub fn create(
     files.files.push((PathBuf::from("geometry.toml"), design.geometry_toml.clone()));
     if derive_opts.drive != Drive::Thrust {
         files.files.push((PathBuf::from("propeller.csv"), table.to_string()));
+    }
+    for (rel, text) in RELATIVE_MANEUVERS {
+        files.files.push((PathBuf::from(rel), text.to_string()));
     }
     for rel in SHIPPED {
         if let Some(text) = super::embedded_file(rel) {

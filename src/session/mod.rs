@@ -16,6 +16,7 @@
 //! The last instant of a run is commanded and recorded without advancing ([`Session::finish`]).
 
 pub mod realtime;
+pub mod relative;
 pub mod replay;
 pub mod setup;
 pub mod sitl;
@@ -49,6 +50,10 @@ pub trait Driver {
     /// Moves the discrete gusts that started since the last call into `out` (a script's
     /// `[[gust]]` entries, on their time or condition).
     fn take_gusts(&mut self, _out: &mut Vec<TimedGust>) {}
+    /// The inputs waiting for a condition that has not held yet (a script's), by index.
+    fn unfired(&self) -> Vec<usize> {
+        Vec::new()
+    }
 }
 
 /// A scripted manoeuvre about base (trim) controls. Inputs that wait for a condition (an
@@ -86,7 +91,8 @@ impl Scripted {
         let wheels = wheel_mask(sim.aircraft());
         let touchdown = before & wheels == 0 && now & wheels != 0;
         let liftoff = before & wheels != 0 && now & wheels == 0;
-        let tas = sim.air_at_last_step().tas_mps;
+        let air = sim.air_at_last_step();
+        let (tas, alpha) = (air.tas_mps, air.alpha_rad);
         let agl = sim.config().env.terrain.height_above_m(&sim.state().pos_ned_m);
         let t = sim.t_s();
         // whether a condition holds now (a time is no condition: it starts at its start_s)
@@ -96,6 +102,7 @@ impl Scripted {
             When::AglAtMost(h) => agl <= h,
             When::Touchdown => touchdown,
             When::LiftOff => liftoff,
+            When::AlphaAtLeast(a) => alpha >= a,
         };
         for (i, f) in self.maneuver.inputs.iter().zip(self.fired.iter_mut()) {
             if f.is_none() && holds(i.when) {
@@ -133,6 +140,10 @@ impl Driver for Scripted {
     }
     fn take_gusts(&mut self, out: &mut Vec<TimedGust>) {
         out.append(&mut self.pending_gusts);
+    }
+    fn unfired(&self) -> Vec<usize> {
+        let waiting = self.maneuver.inputs.iter().zip(&self.fired).map(|(i, f)| i.when != When::Time && f.is_none());
+        waiting.enumerate().filter_map(|(k, w)| w.then_some(k)).collect()
     }
 }
 
@@ -495,6 +506,11 @@ impl<'a> Session<'a> {
             s.out_of_range_s[i] = self.out_of_range_s[i] + t;
         }
         self.summary
+    }
+
+    /// The driver's inputs whose condition never held, by index (see [`Driver::unfired`]).
+    pub fn unfired(&self) -> Vec<usize> {
+        self.driver.unfired()
     }
 
     /// Goes back to the start point; flight time goes on increasing.

@@ -92,6 +92,9 @@ pub enum SetupError {
     /// The start point cannot be made.
     #[error("{0}")]
     Start(#[from] StartError),
+    /// A value relative to the design cannot be resolved.
+    #[error("{0}")]
+    Relative(#[from] super::relative::RelativeError),
 }
 
 fn bad(flag: &'static str, why: String) -> SetupError {
@@ -186,6 +189,10 @@ pub struct Prepared {
     pub duration_s: Option<f64>,
     /// The flight's name: the manoeuvre's, or [`HOLD_TRIM`].
     pub name: String,
+    /// The manoeuvre's values relative to the design as resolved, a line each (to print).
+    pub resolved: Vec<String>,
+    /// Each input's line and condition as written (see [`ManeuverFile::input_sources`]).
+    pub input_sources: Vec<(usize, Option<String>)>,
 }
 
 impl Prepared {
@@ -194,6 +201,24 @@ impl Prepared {
         self.config.env.has_wind()
             || !self.gusts.is_empty()
             || self.script.as_ref().is_some_and(|s| !s.maneuver.gusts.is_empty())
+    }
+
+    /// A line for each input of the flown `session` whose condition never held: the
+    /// manoeuvre's name, the input's line and its condition as written.
+    pub fn never_fired(&self, session: &Session<'_>) -> Vec<String> {
+        session
+            .unfired()
+            .into_iter()
+            .map(|k| {
+                let (line, cond) = self.input_sources.get(k).cloned().unwrap_or((0, None));
+                format!(
+                    "{}, line {line}: the condition `{}` never held, so its input (input {}) never ran",
+                    self.name,
+                    cond.unwrap_or_default(),
+                    k + 1
+                )
+            })
+            .collect()
     }
 
     /// The number of discrete gusts (the command line's and the script's).
@@ -254,16 +279,46 @@ pub fn prepare(ac: &Aircraft, spec: &FlightSpec<'_>, o: &Overrides) -> Result<Pr
         tas_mps: o.condition.tas_mps.or(spec.condition.tas_mps),
         altitude_m: o.condition.altitude_m.or(spec.condition.altitude_m),
     };
-    let start =
-        start_point(ac, &config, kind, m.and_then(|m| m.throttle), &condition, m.and_then(|m| m.approach.as_ref()))?;
-    let duration_s = o.duration_s.or(spec.duration_s).or(m.and_then(|m| m.duration_s));
-    let duration_s = match (duration_s, m) {
+    // speeds over V_s before the start (an approach is flown at one), amplitudes after it
+    let stall = super::relative::stall(ac, &config.env);
+    let (mut m, mut resolved) = match m {
+        Some(m) => {
+            let (m, notes) = super::relative::resolve_speeds(m, &stall)?;
+            (Some(m), notes)
+        }
+        None => (None, Vec::new()),
+    };
+    let start = start_point(
+        ac,
+        &config,
+        kind,
+        m.as_ref().and_then(|m| m.throttle),
+        &condition,
+        m.as_ref().and_then(|m| m.approach.as_ref()),
+    )?;
+    if let Some(m) = m.as_mut() {
+        resolved.extend(super::relative::resolve_amplitudes(m, ac, &config, &start, &stall)?);
+    }
+    let duration_s = o.duration_s.or(spec.duration_s).or(m.as_ref().and_then(|m| m.duration_s));
+    let duration_s = match (duration_s, &m) {
         (Some(d), _) => Some(d),
         (None, Some(_)) => Some(DEFAULT_DURATION_S),
         (None, None) => None,
     };
-    let script = m.map(|m| Scripted::new(m.maneuver.clone(), start.controls, name.clone()));
-    Ok(Prepared { config, air, start, start_kind: kind, script, gusts: o.gusts.clone(), duration_s, name })
+    let input_sources = m.as_ref().map(|m| m.input_sources.clone()).unwrap_or_default();
+    let script = m.map(|m| Scripted::new(m.maneuver, start.controls, name.clone()));
+    Ok(Prepared {
+        config,
+        air,
+        start,
+        start_kind: kind,
+        script,
+        gusts: o.gusts.clone(),
+        duration_s,
+        name,
+        resolved,
+        input_sources,
+    })
 }
 
 #[cfg(test)]

@@ -55,7 +55,7 @@ fn a_design_from_each_tornado_set_passes_check_and_marks_what_was_derived() {
         );
         let geometry = std::fs::read_to_string(pkg.join("geometry.toml")).unwrap();
         assert!(geometry.contains("# refine") && geometry.contains("nose_position_m"), "{geometry}");
-        for m in ["takeoff", "landing", "stall", "circuit", "elevator-doublet", "lateral-doublets"] {
+        for m in ["takeoff", "landing", "stall", "circuit", "pitch-doublet", "roll-doublet", "uncommanded", "gust"] {
             assert!(pkg.join(format!("maneuvers/{m}.toml")).exists(), "{m}");
         }
     }
@@ -255,4 +255,118 @@ fn bad_input_to_new_tornado_exits_2_and_writes_nothing() {
     assert_eq!(code, Some(2), "{out}");
     assert!(out.contains("pass --force"), "{out}");
     made(tmp.path(), "twice", "glider-v7", &["--mass-kg", "2.6", "--force"]);
+}
+
+/// A record's columns by name.
+struct Record {
+    head: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Record {
+    fn read(p: &Path) -> Record {
+        let text = std::fs::read_to_string(p).unwrap();
+        let mut lines = text.lines();
+        let head = lines.next().unwrap().split(',').map(str::to_string).collect();
+        let rows = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+        Record { head, rows }
+    }
+    fn col(&self, name: &str) -> Vec<f64> {
+        let k = self.head.iter().position(|h| h == name).unwrap_or_else(|| panic!("{name}"));
+        self.rows.iter().map(|r| r[k]).collect()
+    }
+}
+
+/// `x2c run PKG --maneuver M` (and `extra`): exit code, output, the record and the events.
+fn fly(pkg: &Path, m: &str, extra: &[&str]) -> (Option<i32>, String, Record, String) {
+    let dir = pkg.parent().unwrap();
+    let (out, ev) = (dir.join(format!("{m}.csv")), dir.join(format!("{m}-events.csv")));
+    let o = common::x2c()
+        .arg("run")
+        .arg(pkg)
+        .args(["--maneuver", m, "--force", "--out"])
+        .arg(&out)
+        .arg("--events")
+        .arg(&ev)
+        .args(extra)
+        .output()
+        .unwrap();
+    let said = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    (o.status.code(), said, Record::read(&out), std::fs::read_to_string(&ev).unwrap_or_default())
+}
+
+#[test]
+fn each_new_design_takes_off_flies_the_circuit_stalls_recovers_and_lands_with_no_edit_but_the_mass() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (pkg, _) in designs(tmp.path()) {
+        let ac = aircraft(&pkg);
+        let field = ac.initial.field_elevation_m;
+        let name = pkg.display().to_string();
+        // take-off: lifts off and climbs past 100 ft above the field
+        let (code, said, r, events) = fly(&pkg, "takeoff", &[]);
+        assert_eq!(code, Some(0), "{name}: {said}");
+        assert!(events.contains("lift-off"), "{name}: {events}");
+        let top = r.col("alt_m").iter().fold(f64::MIN, |a, &b| a.max(b)) - field;
+        assert!(top > 100.0 * 0.3048, "{name}: the take-off climbs to {top:.1} m");
+        assert!(said.contains("when_tas_over_vs = 1.1:") && said.contains("amplitude_cl_over_cl_max = 0.8"), "{said}");
+        // landing: touches down and stops on the runway
+        let (code, said, _, events) = fly(&pkg, "landing", &[]);
+        assert_eq!(code, Some(0), "{name}: {said}");
+        assert!(events.contains("touchdown") && events.contains("stopped"), "{name}: {events}");
+        assert!(!said.contains("never held"), "{name}: {said}");
+        // stall: passes CL_max's angle, and is back below it within 5 s of the recovery
+        let (code, said, r, _) = fly(&pkg, "stall", &[]);
+        assert_eq!(code, Some(0), "{name}: {said}");
+        let stall = x2c::sim::analysis::stall::lift_peak(&ac.aero, true).0.to_degrees();
+        let (t, alpha) = (r.col("t_s"), r.col("alpha_deg"));
+        let first =
+            alpha.iter().position(|&a| a > stall).unwrap_or_else(|| panic!("{name}: never past {stall:.1} deg"));
+        let below = (first..alpha.len()).find(|&k| alpha[k] < stall && t[k] > t[first] + 0.5).unwrap();
+        assert!(
+            t[below] - t[first] < 5.0,
+            "{name}: past the stall at {:.2} s, below it at {:.2} s",
+            t[first],
+            t[below]
+        );
+        // the circuit, with the SAS: no crash, and back within 50 m of the circuit's height (the
+        // height where it levels off, at 16 s) after its four turns
+        let (code, said, r, _) = fly(&pkg, "circuit", &["--sas"]);
+        assert_eq!(code, Some(0), "{name}: {said}");
+        let (t, alt) = (r.col("t_s"), r.col("alt_m"));
+        let level = alt[t.iter().position(|&x| x >= 16.0).unwrap()];
+        let end = *alt.last().unwrap();
+        assert!(
+            (end - level).abs() < 50.0 && level - field > 10.0,
+            "{name}: the circuit levels at {level:.1} m, ends at {end:.1} m"
+        );
+        // the doublets: within +-30 deg of pitch and bank
+        for m in ["pitch-doublet", "roll-doublet"] {
+            let (code, said, r, _) = fly(&pkg, m, &[]);
+            assert_eq!(code, Some(0), "{name} {m}: {said}");
+            for c in ["theta_deg", "phi_deg"] {
+                let worst = r.col(c).iter().fold(0.0_f64, |a, &b| a.max(b.abs()));
+                assert!(worst < 30.0, "{name} {m}: |{c}| reaches {worst:.1}");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_condition_that_never_holds_is_reported_by_name_and_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let pkg = made(tmp.path(), "glider", "glider-v7", &["--mass-kg", "2.5"]);
+    // five seconds of the landing: the flare height and touchdown are never reached
+    let (code, said, _, _) = fly(&pkg, "landing", &["--duration", "5"]);
+    assert_eq!(code, Some(0), "{said}");
+    for (line, cond) in
+        [(14, "when_agl_ft = 5"), (21, "when_agl_ft = 5"), (28, "when = \"touchdown\""), (35, "when = \"touchdown\"")]
+    {
+        assert!(
+            said.contains(&format!("warning: landing, line {line}: the condition `{cond}` never held")),
+            "line {line}:\n{said}"
+        );
+    }
+    // the whole landing: every condition held, and nothing is reported
+    let (_, said, _, _) = fly(&pkg, "landing", &[]);
+    assert!(!said.contains("never held"), "{said}");
 }

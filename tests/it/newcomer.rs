@@ -1,5 +1,6 @@
 //! The newcomer's path, end to end: docs/new-aircraft.md followed exactly as written on a copy
-//! of ../shared/tornado/x2c-v6 (files renamed `x2c-` -> `myplane-`): new, import, cd0, check,
+//! of ../shared/tornado/x2c-v6 (files renamed `x2c-` -> `myplane-`) and, for the short path
+//! (`x2c new --tornado`, on two designs), of the glider's set: new, import, cd0, check,
 //! trim, a doublet run, plot, fly, a take-off and a landing, a stall, the propeller and `x2c perf`,
 //! turbulence, a gust and a Monte-Carlo batch, its shards merged and a Slurm job array.
 //! Every `sh` block's commands are run in order in a temporary
@@ -66,6 +67,15 @@ fn the_tutorial_as_written_gives_the_documented_result() {
     let Some(v6) = common::shared("tornado/x2c-v6") else { return };
     let dir = tempfile::tempdir().unwrap();
     copy_tornado_set(&v6, &dir.path().join("tornado-output/myplane"));
+    // the short path's second design, the motor-glider, its files as they are
+    let glider = dir.path().join("tornado-output/glider");
+    std::fs::create_dir_all(&glider).unwrap();
+    for e in std::fs::read_dir(common::repo("fixtures/tornado/glider-v7")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "mat") {
+            std::fs::copy(&p, glider.join(p.file_name().unwrap())).unwrap();
+        }
+    }
     let steps = tutorial();
     let commands: usize = steps.iter().map(|s| s.0.len()).sum();
     assert!(commands >= 8, "the tutorial lost its commands: {steps:?}");
@@ -92,8 +102,14 @@ fn the_tutorial_as_written_gives_the_documented_result() {
             );
         }
     }
-    // and the results make sense
+    // and the results make sense: the short path's flights on both designs
     let d = dir.path();
+    for (name, field_ft) in [("glider", 13.0), ("xawk", 13.0)] {
+        let to = common::read_columns(&d.join(format!("{name}-takeoff.csv")));
+        assert!(to["agl_ft"].iter().any(|h| *h > 100.0), "{name}: the take-off climbs through 100 ft");
+        let ld = common::read_columns(&d.join(format!("{name}-landing.csv")));
+        assert!(*ld["tas_kts"].last().unwrap() < 0.05 && ld["alt_ft"].last().unwrap() - field_ft < 2.0, "{name} lands");
+    }
     let pkg = x2c::package::Package::load(&d.join("aircraft/myplane")).unwrap();
     let ac = pkg.aircraft().unwrap();
     assert_eq!(ac.name, "myplane");

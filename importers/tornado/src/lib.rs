@@ -119,8 +119,9 @@ impl Surface {
         let mut out = vec![[body(le), body([c, 0.0, 0.0])]];
         for p in &self.partitions {
             let ct = c * p.taper;
-            let (sg, cg) = p.dihedral_rad.sin_cos();
-            let dx = 0.25 * c + p.span_m * p.sweep_rad.tan() - 0.25 * ct;
+            // the portable libm, so that a derived airframe is the same on any machine
+            let (sg, cg) = (libm::sin(p.dihedral_rad), libm::cos(p.dihedral_rad));
+            let dx = 0.25 * c + p.span_m * libm::tan(p.sweep_rad) - 0.25 * ct;
             le = [le[0] + dx, le[1] + p.span_m * cg, le[2] + p.span_m * sg];
             c = ct;
             out.push([body(le), body([le[0] + c, le[1], le[2]])]);

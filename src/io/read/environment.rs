@@ -179,6 +179,9 @@ pub struct GustForm {
     /// Condition: \[m/s\].
     #[serde(default)]
     pub when_tas_mps: Num,
+    /// Condition: a multiple of the stall speed.
+    #[serde(default)]
+    pub when_tas_over_vs: Num,
     /// Condition: the c.g. coming down to this height \[ft\].
     #[serde(default)]
     pub when_agl_ft: Num,
@@ -251,6 +254,7 @@ pub fn gust_flag(text: &str) -> Result<(Gust, f64), String> {
     let form: GustForm = toml::from_str(&toml_text).map_err(|e| format!("--gust {text}: {}", e.message()))?;
     if form.when_tas_kts.is_some()
         || form.when_tas_mps.is_some()
+        || form.when_tas_over_vs.is_some()
         || form.when_agl_ft.is_some()
         || form.when_agl_m.is_some()
     {

@@ -91,6 +91,8 @@ pub enum When {
     Touchdown,
     /// The last wheel leaving the ground.
     LiftOff,
+    /// The angle of attack reaching this \[rad\] (`when = "stall"`: CL_max's angle).
+    AlphaAtLeast(f64),
 }
 
 /// One input added to the base (trim) control.
