@@ -50,33 +50,15 @@ fn main() {
         ),
         ("plot", vec!["plot".into(), "doublet.csv".into(), "--out".into(), "plots".into()]),
     ];
-    let mut best = vec![Duration::MAX; steps.len()];
-    for _ in 0..5 {
-        let dir = tempfile::tempdir().expect("temp dir");
-        let tor = dir.path().join("tornado-output/myplane");
-        std::fs::create_dir_all(&tor).expect("mkdir");
-        for e in std::fs::read_dir(&fixtures).expect("fixtures") {
-            let p = e.expect("entry").path();
-            let name = p.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-            if let Some(rest) = name.strip_prefix("x2c-") {
-                std::fs::copy(&p, tor.join(format!("myplane-{rest}"))).expect("copy");
-            }
-        }
-        for (i, (name, args)) in steps.iter().enumerate() {
-            let t = Instant::now();
-            let out = Command::new(exe).args(args).current_dir(dir.path()).output().expect("run x2c");
-            let dt = t.elapsed();
-            assert!(out.status.success(), "{name} failed: {}", String::from_utf8_lossy(&out.stderr));
-            best[i] = best[i].min(dt);
-        }
-    }
-    let ms = |d: Duration| d.as_secs_f64() * 1e3;
-    let mut total = Duration::ZERO;
-    for ((name, _), d) in steps.iter().zip(&best) {
-        println!("FIGURE newcomer_{name}_ms {:.1}", ms(*d));
-        total += *d;
-    }
-    println!("FIGURE newcomer_total_ms {:.1} (target <= 2000)", ms(total));
+    time_chain(
+        exe,
+        &fixtures,
+        "myplane",
+        &|name| name.strip_prefix("x2c-").map(|r| format!("myplane-{r}")),
+        &steps,
+        "newcomer",
+        "target <= 2000",
+    );
     short_path(exe);
 }
 
@@ -89,15 +71,40 @@ fn short_path(exe: &str) {
         ("check", words("check aircraft/glider")),
         ("takeoff", words("run aircraft/glider --maneuver takeoff --out takeoff.csv")),
     ];
+    let mat = |name: &str| name.ends_with(".mat").then(|| name.to_string());
+    time_chain(
+        exe,
+        &fixtures,
+        "glider",
+        &mat,
+        &steps,
+        "newcomer_short",
+        "new --tornado + check + takeoff; target <= 2000",
+    );
+}
+
+/// Times `steps` (name, arguments) in a fresh directory holding `tornado-output/SET` (the
+/// `fixtures` files that `rename` keeps, under the names it gives), the best of 5 runs each,
+/// and prints a `FIGURE PREFIX_NAME_ms` line for each and their total.
+fn time_chain(
+    exe: &str,
+    fixtures: &Path,
+    set: &str,
+    rename: &dyn Fn(&str) -> Option<String>,
+    steps: &[(&str, Vec<String>)],
+    prefix: &str,
+    note: &str,
+) {
     let mut best = vec![Duration::MAX; steps.len()];
     for _ in 0..5 {
         let dir = tempfile::tempdir().expect("temp dir");
-        let tor = dir.path().join("tornado-output/glider");
+        let tor = dir.path().join("tornado-output").join(set);
         std::fs::create_dir_all(&tor).expect("mkdir");
-        for e in std::fs::read_dir(&fixtures).expect("fixtures") {
+        for e in std::fs::read_dir(fixtures).expect("fixtures") {
             let p = e.expect("entry").path();
-            if p.extension().is_some_and(|x| x == "mat") {
-                std::fs::copy(&p, tor.join(p.file_name().expect("name"))).expect("copy");
+            let name = p.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+            if let Some(to) = rename(&name) {
+                std::fs::copy(&p, tor.join(to)).expect("copy");
             }
         }
         for (i, (name, args)) in steps.iter().enumerate() {
@@ -111,8 +118,8 @@ fn short_path(exe: &str) {
     let ms = |d: Duration| d.as_secs_f64() * 1e3;
     let mut total = Duration::ZERO;
     for ((name, _), d) in steps.iter().zip(&best) {
-        println!("FIGURE newcomer_short_{name}_ms {:.1}", ms(*d));
+        println!("FIGURE {prefix}_{name}_ms {:.1}", ms(*d));
         total += *d;
     }
-    println!("FIGURE newcomer_short_total_ms {:.1} (new --tornado + check + takeoff; target <= 2000)", ms(total));
+    println!("FIGURE {prefix}_total_ms {:.1} ({note})", ms(total));
 }
