@@ -925,7 +925,8 @@ fn geometry_text(
     let _ = writeln!(s, "# written by `x2c new {name} --tornado`. The wing and tails are Tornado's (exposed areas");
     let _ = writeln!(s, "# less the part inside the fuselage); the bodies are x2c's first guess, marked `# refine`:");
     let _ = writeln!(s, "# give your fuselage's length, diameter and nose, add any other bodies (a canopy, pods),");
-    let _ = writeln!(s, "# then run `x2c cd0 --geometry geometry.toml --write .` (docs/derived-airframe.md).");
+    let _ = writeln!(s, "# then, from the package's directory, `x2c cd0 --geometry geometry.toml --write .`");
+    let _ = writeln!(s, "# (docs/derived-airframe.md).");
     let _ = writeln!(s, "reference_area_ft2 = {}  # derived: Tornado's S_ref", ft2(s_ref));
     let _ = writeln!(s, "\n[flight]                       # derived: the start, 1.3 V_s at 100 m");
     let _ = writeln!(s, "altitude_ft = {}", sig(FIELD_ELEVATION_FT + START_AGL_M / M_PER_FT));
@@ -999,7 +1000,6 @@ impl Design {
     /// comment; `x2c import` adds the aerodynamic sections around them.
     pub fn aircraft_toml(&self) -> String {
         let mut s = String::new();
-        let [s_ref, b_ref, _] = self.reference;
         let o = &self.options;
         let _ = writeln!(
             s,
@@ -1019,12 +1019,12 @@ impl Design {
         let (radii, length) = self.gyration;
         let _ = writeln!(
             s,
-            "\n# derived: Roskam's nondimensional radii for {} (Airplane Design part V,",
+            "\n# derived: Roskam's nondimensional radii for {} (Airplane Design part V",
             self.gyration_class
         );
         let _ = writeln!(
             s,
-            "# via JSBSim's Aeromatic): Ixx = m (rx b/2)^2, Iyy = m (ry L/2)^2, Izz = m (rz (b+L)/4)^2, with"
+            "# as JSBSim's Aeromatic carries them): Ixx = m (rx b/2)^2, Iyy = m (ry L/2)^2, Izz = m (rz (b+L)/4)^2, with"
         );
         let [ixx, iyy, izz] = self.inertia_kg_m2;
         let _ = writeln!(s, "# L the overall length: {:.4}, {:.4}, {:.4} kg m^2.", ixx, iyy, izz);
@@ -1106,7 +1106,7 @@ impl Design {
         );
         let _ = writeln!(s, "source = \"x2c new --tornado (0.9 cl_max cos sweep, Raymer eq. 12.15)\"");
         s.push('\n');
-        s.push_str(&self.gear_toml(b_ref, s_ref));
+        s.push_str(&self.gear_toml());
         s
     }
 
@@ -1246,7 +1246,7 @@ impl Design {
         s
     }
 
-    fn gear_toml(&self, _b_ref: f64, _s_ref: f64) -> String {
+    fn gear_toml(&self) -> String {
         let g = &self.gear;
         let mut s = String::new();
         let layout = match g.layout {
