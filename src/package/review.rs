@@ -33,13 +33,7 @@ pub fn review(p: &Package, ac: &Aircraft) -> Vec<Diagnostic> {
 
 /// `aircraft.toml:LINE:COL` of a span (the file alone without one).
 fn at(p: &Package, span: Option<Range<usize>>) -> String {
-    match span {
-        Some(s) => {
-            let (l, c) = crate::given::line_col(&p.text, s.start);
-            format!("{AIRCRAFT_TOML}:{l}:{c}")
-        }
-        None => AIRCRAFT_TOML.to_string(),
-    }
+    super::findings::Findings::new(p).location(span.as_ref())
 }
 
 /// The span of the `[[gear]]` entry named `name`: its position's.
@@ -519,13 +513,7 @@ fn start_above_the_field(p: &Package, ac: &Aircraft) -> Option<Diagnostic> {
         Some(s) => ("h0_ft", s.h0_ft.as_ref().map(|v| v.span())),
         None => ("h0_ft", None),
     };
-    let location = match span {
-        Some(s) => {
-            let (l, c) = crate::given::line_col(&p.text, s.start);
-            format!("{AIRCRAFT_TOML}:{l}:{c}")
-        }
-        None => AIRCRAFT_TOML.to_string(),
-    };
+    let location = at(p, span);
     // the altitude that puts the lowest point on the field, in the unit of the key written
     let need_m = i.altitude_m - low_m;
     let need = if key == "h0_m" {

@@ -280,13 +280,14 @@ pub fn prepare(ac: &Aircraft, spec: &FlightSpec<'_>, o: &Overrides) -> Result<Pr
         altitude_m: o.condition.altitude_m.or(spec.condition.altitude_m),
     };
     // speeds over V_s before the start (an approach is flown at one), amplitudes after it
-    let stall = super::relative::stall(ac, &config.env);
-    let (mut m, mut resolved) = match m {
-        Some(m) => {
-            let (m, notes) = super::relative::resolve_speeds(m, &stall)?;
+    // the stall is found only for a manoeuvre that states values relative to the design
+    let stall = m.filter(|m| !m.relative.is_empty()).map(|_| super::relative::stall(ac, &config.env));
+    let (mut m, mut resolved) = match (m, &stall) {
+        (Some(m), Some(stall)) => {
+            let (m, notes) = super::relative::resolve_speeds(m, stall)?;
             (Some(m), notes)
         }
-        None => (None, Vec::new()),
+        (m, _) => (m.cloned(), Vec::new()),
     };
     let start = start_point(
         ac,
@@ -296,8 +297,8 @@ pub fn prepare(ac: &Aircraft, spec: &FlightSpec<'_>, o: &Overrides) -> Result<Pr
         &condition,
         m.as_ref().and_then(|m| m.approach.as_ref()),
     )?;
-    if let Some(m) = m.as_mut() {
-        resolved.extend(super::relative::resolve_amplitudes(m, ac, &config, &start, &stall)?);
+    if let (Some(m), Some(stall)) = (m.as_mut(), &stall) {
+        resolved.extend(super::relative::resolve_amplitudes(m, ac, &config, &start, stall)?);
     }
     let duration_s = o.duration_s.or(spec.duration_s).or(m.as_ref().and_then(|m| m.duration_s));
     let duration_s = match (duration_s, &m) {
